@@ -11,7 +11,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libboost-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev libcli11-dev
   python3 python3-numpy python3-matplotlib
-  colcon python3-colcon-cmake python3-colcon-bash python3-colcon-test-result python3-colcon-ros
+  colcon python3-colcon-cmake python3-colcon-bash python3-colcon-test-result python3-colcon-ros python3-colcon-output
 )
 
 missing=()
