@@ -45,6 +45,7 @@ struct LineScenario {
     f.lat_deg = ll.lat_deg;
     f.lon_deg = ll.lon_deg;
     f.position_valid = true;
+    f.origin = Origin::gga;
     f.quality = FixQuality::gps;
     f.num_sats = 9;
     f.hdop = 1.0;

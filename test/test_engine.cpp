@@ -212,6 +212,7 @@ TEST(Engine, RedundantFixesOfOneEpochAreCountedNotUsedTwice) {
   const auto used = e.counters().gps_used;
   GpsFix gga = fix_at(sc, 10.5);
   GpsFix rmc = gga;
+  rmc.origin = Origin::rmc;
   rmc.quality.reset();
   rmc.num_sats.reset();
   rmc.hdop.reset();

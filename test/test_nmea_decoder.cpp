@@ -235,7 +235,8 @@ TEST(Decoder, VnymrToFlu) {
   ASSERT_EQ(r.count, 1);
   const auto& s = get<ImuSample>(r);
   EXPECT_DOUBLE_EQ(s.t, 5.0);
-  EXPECT_DOUBLE_EQ(*s.yaw_deg, 6.38);
+  ASSERT_TRUE(s.orientation);
+  EXPECT_EQ(s.origin, Origin::vnymr);
   EXPECT_DOUBLE_EQ(s.accel_mps2.x(), 0.005);
   EXPECT_DOUBLE_EQ(s.accel_mps2.y(), -0.344);
   EXPECT_DOUBLE_EQ(s.accel_mps2.z(), 9.758);  // FRD down -> FLU up: gravity reaction is +z
@@ -256,7 +257,8 @@ TEST(Decoder, VnimuToFluAndRequiredFields) {
   EXPECT_DOUBLE_EQ(s.accel_mps2.y(), 2.0);
   EXPECT_DOUBLE_EQ(s.accel_mps2.z(), 9.806);
   EXPECT_DOUBLE_EQ(s.gyro_rps.z(), -0.03);
-  EXPECT_FALSE(s.yaw_deg);
+  EXPECT_FALSE(s.orientation);
+  EXPECT_EQ(s.origin, Origin::vnimu);
   r = d.decode(with_cs("VNYMR,+006.380,+000.023,-001.953,+1.0640,-0.2531,+3.0614,+00.005,,-09.758,-0.001222,-0.000450,-0.001218"), 0.0);
   EXPECT_EQ(r.error, Error::missing_field);
   r = d.decode(with_cs("VNYMR,+006.380,+000.023,-001.953,+1.0640,-0.2531"), 0.0);

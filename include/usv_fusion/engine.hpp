@@ -132,7 +132,7 @@ template <class Filter> class BasicFusionEngine {
       return;
     }
     // GGA, RMC and GLL repeat one epoch's fix: prefer GGA (it carries quality and HDOP).
-    const bool is_gga = s.quality.has_value();
+    const bool is_gga = s.origin == Origin::gga;
     if (is_gga) last_gga_t_ = s.t;
     const bool redundant = (!is_gga && last_gga_t_ && std::abs(s.t - *last_gga_t_) < kGgaPreferWindowS) ||
                            (last_fix_t_ && std::abs(s.t - *last_fix_t_) < kSameEpochS) ||

@@ -70,6 +70,7 @@ inline GpsFix to_fix(const GgaMessage& m, double t) {
   f.position_valid = m.lat_deg && m.lon_deg && m.fix_quality && is_measured_fix(*m.fix_quality);
   f.lat_deg = m.lat_deg.value_or(std::numeric_limits<double>::quiet_NaN());
   f.lon_deg = m.lon_deg.value_or(std::numeric_limits<double>::quiet_NaN());
+  f.origin = Origin::gga;
   if (m.fix_quality) f.quality = static_cast<FixQuality>(*m.fix_quality);
   f.num_sats = m.num_sats;
   f.hdop = m.hdop;
@@ -88,6 +89,9 @@ inline GpsFix to_fix(const RmcMessage& m, double t) {
   f.position_valid = rmc_valid(m) && m.lat_deg && m.lon_deg;
   f.lat_deg = m.lat_deg.value_or(std::numeric_limits<double>::quiet_NaN());
   f.lon_deg = m.lon_deg.value_or(std::numeric_limits<double>::quiet_NaN());
+  f.origin = Origin::rmc;
+  f.quality = faa_mode_quality(m.mode);
+  f.mag_variation_deg = m.mag_var_deg;
   return f;
 }
 
@@ -98,6 +102,8 @@ inline GpsFix to_fix(const GllMessage& m, double t) {
   f.position_valid = m.status == 'A' && is_measured_mode(m.mode) && m.lat_deg && m.lon_deg;
   f.lat_deg = m.lat_deg.value_or(std::numeric_limits<double>::quiet_NaN());
   f.lon_deg = m.lon_deg.value_or(std::numeric_limits<double>::quiet_NaN());
+  f.origin = Origin::gll;
+  f.quality = faa_mode_quality(m.mode);
   return f;
 }
 
@@ -106,6 +112,7 @@ inline std::optional<CompassHeading> to_heading(const HdgMessage& m, double t) {
   if (!m.heading_mag_deg) return std::nullopt;
   CompassHeading h;
   h.t = t;
+  h.origin = Origin::hdg;
   h.deviation_deg = m.deviation_deg;
   h.variation_deg = m.variation_deg;
   if (auto tr = m.heading_true_deg()) {
@@ -124,7 +131,8 @@ inline ImuSample to_imu(const VnymrMessage& m, double t) {
   s.accel_mps2 = frd_to_flu(m.accel_mps2);
   s.gyro_rps = frd_to_flu(m.gyro_rps);
   s.mag_gauss = frd_to_flu(m.mag_gauss);
-  s.yaw_deg = m.yaw_deg;
+  s.orientation = attitude_ned_frd_to_enu_flu(m.yaw_deg, m.pitch_deg, m.roll_deg);
+  s.origin = Origin::vnymr;
   return s;
 }
 
@@ -134,6 +142,7 @@ inline ImuSample to_imu(const VnimuMessage& m, double t) {
   s.accel_mps2 = frd_to_flu(m.accel_mps2);
   s.gyro_rps = frd_to_flu(m.gyro_rps);
   s.mag_gauss = frd_to_flu(m.mag_gauss);
+  s.origin = Origin::vnimu;
   return s;
 }
 
@@ -185,8 +194,11 @@ class SampleDecoder {
         if (rmc_valid(m) && m.sog_mps) {
           GpsVelocity v;
           v.t = t;
+          v.utc_s = m.utc_s;
           v.speed_mps = *m.sog_mps;
           v.course_true_deg = m.cog_deg;
+          v.origin = Origin::rmc;
+          v.quality = faa_mode_quality(m.mode);
           add(r, v);
         }
         return Error::none;
@@ -199,6 +211,8 @@ class SampleDecoder {
           v.t = t;
           v.speed_mps = *m.sog_mps;
           v.course_true_deg = m.cog_true_deg;
+          v.origin = Origin::vtg;
+          v.quality = faa_mode_quality(m.mode);
           add(r, v);
         }
         return Error::none;
@@ -234,6 +248,7 @@ class SampleDecoder {
           h.t = t;
           h.heading_deg = *m.heading_true_deg;
           h.is_true = true;
+          h.origin = Origin::hdt;
           add(r, h);
         }
         return Error::none;
@@ -246,6 +261,7 @@ class SampleDecoder {
           h.t = t;
           h.heading_deg = *m.heading_mag_deg;
           h.is_true = false;
+          h.origin = Origin::hdm;
           add(r, h);
         }
         return Error::none;

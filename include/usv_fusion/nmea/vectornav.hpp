@@ -1,8 +1,10 @@
 #pragma once
 // VectorNav ASCII output: $VNYMR (yaw/pitch/roll, mag, accel, gyro) and $VNIMU (mag, accel,
 // gyro, temperature, pressure). Values as sent, in the sensor's FRD body frame; frd_to_flu()
-// is the one place that converts to the FLU body frame (DESIGN.md, Conventions).
+// (frames.hpp) is the one place that converts to the FLU body frame (DESIGN.md, Conventions).
 #include <Eigen/Core>
+
+#include <usv_fusion/frames.hpp>
 
 #include <usv_fusion/nmea/fields.hpp>
 #include <usv_fusion/nmea/gps.hpp>
@@ -25,8 +27,6 @@ struct VnimuMessage {
   double pressure_kpa = 0.0;
 };
 
-/// FRD -> FLU: x forward stays, y right -> left and z down -> up change sign.
-inline Eigen::Vector3d frd_to_flu(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
 namespace detail {
 /// Every VectorNav field is required: the device never leaves one empty.
