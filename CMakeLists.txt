@@ -27,12 +27,20 @@ target_include_directories(usv_fusion INTERFACE
 target_compile_features(usv_fusion INTERFACE cxx_std_17)
 target_link_libraries(usv_fusion INTERFACE Eigen3::Eigen)
 
+# The simulator and the evaluation (include/usv_fusion/sim/, eval/) allocate and use threads: a
+# target of their own, so that what links only usv_fusion::usv_fusion stays the no-heap core.
+find_package(Threads REQUIRED)
+add_library(usv_fusion_sim INTERFACE)
+add_library(usv_fusion::sim ALIAS usv_fusion_sim)
+target_link_libraries(usv_fusion_sim INTERFACE usv_fusion Threads::Threads)
+target_compile_definitions(usv_fusion_sim INTERFACE USV_FUSION_WITH_SIM=1)
+set_target_properties(usv_fusion_sim PROPERTIES EXPORT_NAME sim)
+
 # Warnings for the project's own programs (not exported).
 add_library(usv_fusion_warnings INTERFACE)
 target_compile_options(usv_fusion_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 find_package(yaml-cpp QUIET)
-find_package(Threads REQUIRED)
 
 if(USV_FUSION_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -55,7 +63,7 @@ endif()
 
 # Install and export so that find_package(usv_fusion) works from an installed tree.
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS usv_fusion EXPORT usv_fusionTargets)
+install(TARGETS usv_fusion usv_fusion_sim EXPORT usv_fusionTargets)
 install(EXPORT usv_fusionTargets NAMESPACE usv_fusion::
         DESTINATION ${CMAKE_INSTALL_DATADIR}/usv_fusion/cmake)
 configure_package_config_file(cmake/usv_fusionConfig.cmake.in

@@ -12,7 +12,7 @@
 #include "usv_fusion/replay.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
-#include "usv_fusion/ukf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;

@@ -3,10 +3,10 @@
 // Run: bench_ukf --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "usv_fusion/ekf.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/ukf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;

@@ -8,12 +8,12 @@
 #include <iostream>
 #include <string>
 
-#include "usv_fusion/config.hpp"
-#include "usv_fusion/csv_output.hpp"
+#include "usv_fusion/engine/config.hpp"
+#include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/replay.hpp"
-#include "usv_fusion/summary.hpp"
-#include "usv_fusion/config_yaml.hpp"
+#include "usv_fusion/output/summary.hpp"
+#include "usv_fusion/engine/config_yaml.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Replay a timestamped sensor log through the usv_fusion UKF and write the fused track as CSV"};

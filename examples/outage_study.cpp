@@ -10,7 +10,7 @@
 #include "usv_fusion/eval/scenario_run.hpp"
 #include "usv_fusion/sim/faults.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/config_yaml.hpp"
+#include "usv_fusion/engine/config_yaml.hpp"
 
 using namespace usv_fusion;
 

@@ -20,7 +20,7 @@
 #include "usv_fusion/eval/monte_carlo.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/config_yaml.hpp"
+#include "usv_fusion/engine/config_yaml.hpp"
 
 namespace fs = std::filesystem;
 using namespace usv_fusion;

@@ -9,7 +9,7 @@ file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
 foreach(_src ${_test_sources})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
-  target_link_libraries(${_name} PRIVATE usv_fusion::usv_fusion usv_fusion_warnings
+  target_link_libraries(${_name} PRIVATE usv_fusion::sim usv_fusion_warnings
                         GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_definitions(${_name} PRIVATE
     USV_FUSION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

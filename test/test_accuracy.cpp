@@ -79,7 +79,11 @@ TEST(Accuracy, GpsAndCompassJumpsMoveTheFusedPositionLittle) {
     const double d = max_track_difference(a.ukf, b.ukf, [](double) { return true; });
     EXPECT_LE(d, 3.0) << "seed " << seed;
     std::cout << "[ measured ] seed " << seed << ": jumps moved the fused track by at most " << d << " m\n";
-    EXPECT_GE(b.ukf.engine.gps_gated, a.ukf.engine.gps_gated + 5) << "every GPS jump gated";
+    // A 60 m jump one second after the last fix is beyond what a vessel can do: rejected as
+    // implausible, or by the gate.
+    EXPECT_GE(b.ukf.engine.gps_gated + b.ukf.engine.gps_implausible,
+              a.ukf.engine.gps_gated + a.ukf.engine.gps_implausible + 5)
+        << "every GPS jump rejected";
     EXPECT_GE(b.ukf.engine.compass_gated, a.ukf.engine.compass_gated + 5) << "every compass jump gated";
   }
 }

@@ -5,10 +5,10 @@
 
 #include <Eigen/Cholesky>
 
-#include "usv_fusion/ekf.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
-#include "usv_fusion/ukf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 
 using namespace usv_fusion;
 

@@ -2,34 +2,60 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "usv_fusion/engine.hpp"
 #ifdef USV_FUSION_HAVE_YAML
-#include "usv_fusion/config_yaml.hpp"
+#include "usv_fusion/engine/config_schema.hpp"
+#include "usv_fusion/engine/config_yaml.hpp"
 
 using namespace usv_fusion;
 
-TEST(ConfigYaml, ShippedFileListsTheDefaults) {
-  const EngineConfig c = load_config_yaml(std::string(USV_FUSION_SOURCE_DIR) + "/config/usv_fusion.yaml");
-  const EngineConfig d;
-  EXPECT_EQ(c.gps.std_m_at_hdop1, d.gps.std_m_at_hdop1);
-  EXPECT_EQ(c.gps.use_velocity, d.gps.use_velocity);
-  EXPECT_EQ(c.gps.min_sats, d.gps.min_sats);
-  EXPECT_EQ(c.compass.std_deg, d.compass.std_deg);
-  EXPECT_EQ(c.imu.accel_psd, d.imu.accel_psd);
-  EXPECT_EQ(c.imu.yaw_rate_psd, d.imu.yaw_rate_psd);
-  EXPECT_EQ(c.imu.accel_psd_without_imu, d.imu.accel_psd_without_imu);
-  EXPECT_EQ(c.imu.yaw_rate_psd_without_imu, d.imu.yaw_rate_psd_without_imu);
-  EXPECT_EQ(c.imu.accel_bias_psd, d.imu.accel_bias_psd);
-  EXPECT_EQ(c.imu.yaw_rate_bias_psd, d.imu.yaw_rate_bias_psd);
-  EXPECT_EQ(c.init.accel_bias_std_mps2, d.init.accel_bias_std_mps2);
-  EXPECT_EQ(c.init.yaw_rate_bias_std_rps, d.init.yaw_rate_bias_std_rps);
-  EXPECT_EQ(c.gate.probability, d.gate.probability);
-  EXPECT_EQ(c.gate.max_consecutive_rejections, d.gate.max_consecutive_rejections);
-  EXPECT_EQ(c.timing.max_gap_s, d.timing.max_gap_s);
-  EXPECT_EQ(c.ukf.alpha, d.ukf.alpha);
-  EXPECT_EQ(c.init.compass_wait_s, d.init.compass_wait_s);
+TEST(ConfigYaml, ShippedFileListsEveryKeyWithItsDefault) {
+  const std::string path = std::string(USV_FUSION_SOURCE_DIR) + "/config/usv_fusion.yaml";
+  const EngineConfig c = load_config_yaml(path);
+  EngineConfig d;
+  const YAML::Node file = YAML::LoadFile(path);
+  std::size_t keys = 0;
+  // Walk the schema over the defaults and the loaded file in step: same values, every key present.
+  std::vector<std::string> values_loaded, values_default;
+  visit_config(c, [&](const KeyInfo& k, const auto& v) {
+    values_loaded.push_back(k.name() + "=" + std::to_string(v));
+    EXPECT_TRUE(file[k.section] && file[k.section][k.key]) << k.name() << " is missing from " << path;
+    ++keys;
+  });
+  visit_config(d, [&](const KeyInfo& k, const auto& v) { values_default.push_back(k.name() + "=" + std::to_string(v)); });
+  EXPECT_EQ(values_loaded, values_default);
+  std::size_t in_file = 0;
+  for (const auto& sec : file) in_file += sec.second.size();
+  EXPECT_EQ(in_file, keys) << "the file has keys the schema does not know";
   EXPECT_TRUE(validate(c).empty());
+}
+
+TEST(ConfigSchema, EveryDefaultIsInsideItsRange) {
+  EngineConfig d;
+  visit_config(d, [](const KeyInfo& k, const auto& v) {
+    if constexpr (!std::is_same_v<std::decay_t<decltype(v)>, bool>)
+      EXPECT_TRUE(k.range.contains(static_cast<double>(v))) << k.name() << " = " << v << " outside " << k.range.to_string();
+  });
+  EXPECT_EQ(validate(d), "");
+}
+
+TEST(ConfigSchema, OutOfRangeValuesAreNamedWithTheirRange) {
+  EngineConfig c;
+  c.timing.max_predict_step_s = 1e-9;  // would take 1e10 steps per second of prediction
+  EXPECT_EQ(validate(c), "timing.max_predict_step_s = 1e-09 is outside [0.001, 1]");
+  c = EngineConfig{};
+  c.gps.max_hdop = -1.0;
+  EXPECT_EQ(validate(c), "gps.max_hdop = -1 is outside (0, 100]");
+  c = EngineConfig{};
+  c.compass.magnetic_variation_deg = 1e300;
+  EXPECT_NE(validate(c).find("compass.magnetic_variation_deg"), std::string::npos);
+  c = EngineConfig{};
+  c.imu.timeout_s = std::nan("");
+  EXPECT_NE(validate(c).find("imu.timeout_s = nan"), std::string::npos);
+  EXPECT_THROW(config_from_yaml(YAML::Load("timing: {max_predict_step_s: 1e-300}")), ConfigError);
 }
 
 TEST(ConfigYaml, KeysOverrideDefaults) {

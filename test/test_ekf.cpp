@@ -6,10 +6,10 @@
 #include <limits>
 
 #include "test_ukf_util.hpp"
-#include "usv_fusion/ekf.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/ukf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;

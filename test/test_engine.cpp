@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "engine_test_util.hpp"
-#include "usv_fusion/ekf.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/engine.hpp"
 
 using namespace usv_fusion;
@@ -41,37 +41,42 @@ GpsFix fix_at(const LineScenario& sc, double t, Eigen::Vector2d offset = Eigen::
 
 }  // namespace
 
-TEST(Engine, NotInitialisedUntilPositionAndHeading) {
+TEST(Engine, NotInitialisedUntilConfirmedPositionAndHeading) {
   LineScenario sc;
   FusionEngine e(datum_config(sc));
   EXPECT_FALSE(e.state().valid());
-  e.push(fix_at(sc, 0.0));
-  EXPECT_FALSE(e.initialised());
-  EXPECT_FALSE(e.state().valid());
-  e.push(true_heading(0.1, 30.0));
-  ASSERT_TRUE(e.initialised());
+  e.push(true_heading(0.0, 30.0));
+  for (int k = 0; k < e.config().init.confirm_fixes; ++k) {
+    EXPECT_FALSE(e.initialised());
+    e.push(fix_at(sc, k));
+  }
+  ASSERT_TRUE(e.initialised());  // confirm_fixes consistent fixes and a heading
+  e.push(true_heading(2.0, 30.0));
   const NavState s = e.state();
   EXPECT_TRUE(s.valid());
-  EXPECT_NEAR(s.heading_deg, 30.0, 1e-9);
-  EXPECT_NEAR(s.east_m, 0.0, 1e-6);
-  EXPECT_NEAR(s.north_m, 0.0, 1e-6);
-  EXPECT_NEAR(s.lat_deg, sc.lat0, 1e-9);
-  EXPECT_EQ(e.counters().waiting_for_init, 2u);
+  EXPECT_NEAR(s.heading_deg, 30.0, 0.5);
+  const Eigen::Vector2d last = sc.truth_en(e.config().init.confirm_fixes - 1);
+  EXPECT_NEAR(s.east_m, last.x(), 1e-6);
+  EXPECT_NEAR(s.north_m, last.y(), 1e-6);
+  EXPECT_EQ(e.counters().waiting_for_init, 1u + e.config().init.confirm_fixes);
 }
 
-TEST(Engine, OriginIsFirstGoodFixWithoutDatum) {
+TEST(Engine, OriginIsTheFirstConfirmedFixWithoutDatum) {
   LineScenario sc;
   FusionEngine e;  // no datum configured
   GpsFix bad = fix_at(sc, 0.0);
   bad.quality = FixQuality::invalid;
   e.push(bad);
-  e.push(fix_at(sc, 1.0));
-  e.push(true_heading(1.05, 30.0));
+  GpsFix wild = fix_at(sc, 1.0, {5000.0, 0.0});  // one wild fix is never the origin
+  e.push(wild);
+  for (int k = 2; k <= 4; ++k) e.push(fix_at(sc, k));
+  e.push(true_heading(4.05, 30.0));
   ASSERT_TRUE(e.initialised());
-  EXPECT_NEAR(e.state().east_m, 0.0, 1e-9);
-  const LatLon ll = sc.plane().from_en(sc.truth_en(1.0));
+  const LatLon ll = sc.plane().from_en(sc.truth_en(4.0));
   EXPECT_NEAR(e.state().origin_lat_deg, ll.lat_deg, 1e-12);
-  EXPECT_EQ(e.counters().gps_low_quality, 1u);
+  EXPECT_NEAR(e.state().origin_lon_deg, ll.lon_deg, 1e-12);
+  EXPECT_NEAR(e.state().east_m, 0.0, 1e-9);
+  EXPECT_EQ(e.counters().gps_no_fix, 1u);
 }
 
 TEST(Engine, ConvergesOnAStraightLine) {
@@ -101,13 +106,19 @@ TEST(Engine, EkfEngineRunsTheSameTemplates) {
   EXPECT_LT(pos_error(e.state(), sc), 2.5);
 }
 
-TEST(Engine, SingleGpsJumpIsGatedAndCounted) {
+TEST(Engine, SingleGpsJumpIsRejectedAndCounted) {
   LineScenario sc;
   FusionEngine e(datum_config(sc));
   feed(e, sc.samples(0.0, 100.0));
-  const NavState before = e.state();
-  const auto gated = e.counters().gps_gated;
+  NavState before = e.state();
+  const auto gated = e.counters().gps_gated, implausible = e.counters().gps_implausible;
+  // 60 m in 0.5 s after the last fix: a vessel cannot do that (plausibility.max_speed_mps).
   e.push(fix_at(sc, 100.5, Eigen::Vector2d(60.0, 0.0)));
+  EXPECT_EQ(e.counters().gps_implausible, implausible + 1);
+  EXPECT_EQ(e.counters().gps_gated, gated);
+  // 15 m: possible, but not what the filter predicts: gated.
+  before = e.state();
+  e.push(fix_at(sc, 100.6, Eigen::Vector2d(15.0, 0.0)));
   EXPECT_EQ(e.counters().gps_gated, gated + 1);
   const NavState after = e.state();
   EXPECT_LT((Eigen::Vector2d(after.east_m, after.north_m) - Eigen::Vector2d(before.east_m, before.north_m)).norm(),
@@ -121,12 +132,14 @@ TEST(Engine, RunOfRejectionsResetsToTheMeasurement) {
   FusionEngine e(c);
   feed(e, sc.samples(0.0, 60.0));
   const auto gated = e.counters().gps_gated;
-  // The receiver's position jumps for good by 80 m (e.g. a datum switch): after the run, follow it.
-  for (int k = 1; k <= c.gate.max_consecutive_rejections; ++k) e.push(fix_at(sc, 60.0 + k, {80.0, 0.0}));
+  // The receiver's position jumps for good by 40 m (e.g. a datum switch): after a run of rejected
+  // fixes that agree with each other, follow it.
+  for (int k = 1; k <= c.gate.max_consecutive_rejections; ++k) e.push(fix_at(sc, 60.0 + k, {40.0, 0.0}));
+  EXPECT_EQ(e.counters().gps_implausible, 0u);
   EXPECT_EQ(e.counters().gps_gated - gated, static_cast<std::uint64_t>(c.gate.max_consecutive_rejections));
   EXPECT_EQ(e.counters().gps_resets, 1u);
   const NavState s = e.state();
-  EXPECT_NEAR(s.east_m, sc.truth_en(s.t).x() + 80.0, 1e-6);
+  EXPECT_NEAR(s.east_m, sc.truth_en(s.t).x() + 40.0, 1e-6);
   EXPECT_NEAR(s.std_east_m, 2.5, 1e-9);
 }
 
@@ -143,6 +156,7 @@ TEST(Engine, CompassJumpIsGated) {
 TEST(Engine, MagneticHeadingUsesVariation) {
   LineScenario sc;
   EngineConfig c = datum_config(sc);
+  c.init.confirm_fixes = 1;
   c.compass.magnetic_variation_deg = -2.0;  // 2 deg West
   FusionEngine e(c);
   e.push(fix_at(sc, 0.0));
@@ -177,7 +191,8 @@ TEST(Engine, GpsQualityDecidesUse) {
   f.utc_s = 2001;
   f.quality = FixQuality::estimated;
   e.push(f);
-  EXPECT_EQ(e.counters().gps_low_quality, 3u);
+  EXPECT_EQ(e.counters().gps_low_quality, 2u);
+  EXPECT_EQ(e.counters().gps_not_measured, 1u);
   GpsFix nofix;
   nofix.t = 20.8;
   e.push(nofix);
@@ -189,6 +204,7 @@ TEST(Engine, GstReplacesHdopNoiseModel) {
   EngineConfig c = datum_config(sc);
   c.gps.use_velocity = false;
   c.gate.max_consecutive_rejections = 1000;
+  c.init.confirm_fixes = 1;
   FusionEngine a(c), b(c);
   for (auto* e : {&a, &b}) {
     e->push(fix_at(sc, 0.0));

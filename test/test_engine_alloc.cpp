@@ -30,7 +30,7 @@ TEST(EngineAllocation, SteadyStateAllocatesNothing) {
   const auto warmup = sc.samples(0.0, 30.0);
   sc.seed = 2;
   auto steady = sc.samples(30.02, 120.0);
-  // The rarer paths too: a gated jump, a GST, a no-fix, an out-of-order sample.
+  // The rarer paths too: an implausible and a gated jump, a GST, a no-fix, an out-of-order sample.
   const LatLon far = sc.plane().from_en(sc.truth_en(120.5) + Eigen::Vector2d(60.0, 0.0));
   GpsFix jump;
   jump.t = 120.5;
@@ -38,6 +38,11 @@ TEST(EngineAllocation, SteadyStateAllocatesNothing) {
   jump.lon_deg = far.lon_deg;
   jump.position_valid = true;
   jump.quality = FixQuality::gps;
+  GpsFix off = jump;  // 15 m off: possible for a vessel, but not what the filter predicts
+  const LatLon near = sc.plane().from_en(sc.truth_en(120.6) + Eigen::Vector2d(15.0, 0.0));
+  off.t = 120.6;
+  off.lat_deg = near.lat_deg;
+  off.lon_deg = near.lon_deg;
   FusionEngine e;
   for (const auto& s : warmup) e.push(s);
   ASSERT_TRUE(e.initialised());
@@ -56,12 +61,14 @@ TEST(EngineAllocation, SteadyStateAllocatesNothing) {
   nofix.t = e.time();
   e.push(nofix);
   e.push(jump);
+  e.push(off);
   CompassHeading old;
   old.t = e.time() - 2.0;
   e.push(old);
   const long after = g_allocations.load();
   EXPECT_EQ(after - before, 0) << "allocations during " << steady.size() << " samples";
   EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GE(e.counters().gps_implausible, 1u);
   EXPECT_GE(e.counters().gps_gated, 1u);
   EXPECT_GE(e.counters().out_of_order, 1u);
 }

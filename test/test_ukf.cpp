@@ -10,7 +10,7 @@
 #include "test_ukf_util.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/ukf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;

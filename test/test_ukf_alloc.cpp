@@ -7,10 +7,10 @@
 #include <new>
 #include <vector>
 
-#include "usv_fusion/ekf.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/ukf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 std::atomic<long> g_allocs{0};

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "usv_fusion/angles.hpp"
-#include "usv_fusion/filter_status.hpp"
+#include "usv_fusion/filter/status.hpp"
 #include "usv_fusion/models/usv_model.hpp"
 
 namespace usv_fusion::test {

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "usv_fusion/ekf.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/eval/metrics.hpp"
 #include "usv_fusion/replay.hpp"

@@ -8,6 +8,8 @@
 //   kLinear = true, H()            "h(x) = H x up to the angle wrap": Ukf may take its exact
 //                                  linear fast path (proven equal to the sigma-point path in
 //                                  test_ukf.cpp)
+// Every model here selects components of the state, so one template implements them all; the
+// heading component (Model::THETA) is the only angle and is wrapped to (-pi, pi] in one place.
 #include <Eigen/Core>
 
 #include "usv_fusion/angles.hpp"
@@ -16,108 +18,52 @@
 namespace usv_fusion {
 
 namespace detail {
-/// Common parts of a measurement that selects components of the USV state. Model is the paper's
-/// UsvModel or any model that keeps its PX, PY, VX, VY, THETA layout (e.g. UsvBiasModel).
-template <class M, int Dim> struct UsvMeasurementBase {
+/// z = [x[Idx]...]. Model is the paper's UsvModel or any model that keeps its PX, PY, VX, VY,
+/// THETA layout (e.g. UsvBiasModel).
+template <class M, int... Idx> struct StateSelection {
   using Model = M;
   using Scalar = typename M::Scalar;
   using State = typename Model::State;
-  static constexpr int kDim = Dim;
+  static constexpr int kDim = sizeof...(Idx);
   static constexpr bool kLinear = true;
-  using Vector = Eigen::Matrix<Scalar, Dim, 1>;
-  using Cov = Eigen::Matrix<Scalar, Dim, Dim>;
-  using Jacobian = Eigen::Matrix<Scalar, Dim, Model::kStateDim>;
+  using Vector = Eigen::Matrix<Scalar, kDim, 1>;
+  using Cov = Eigen::Matrix<Scalar, kDim, kDim>;
+  using Jacobian = Eigen::Matrix<Scalar, kDim, Model::kStateDim>;
+  static constexpr int kIndex[kDim] = {Idx...};
+
+  static Vector h(const State& x) { return Vector(x[Idx]...); }
+  static Vector residual(const Vector& a, const Vector& b) { return wrap_angles(a - b); }
+  static Vector add(const Vector& z, const Vector& dz) { return wrap_angles(z + dz); }
+  static Jacobian H() {
+    Jacobian J = Jacobian::Zero();
+    for (int i = 0; i < kDim; ++i) J(i, kIndex[i]) = Scalar(1);
+    return J;
+  }
+  static Jacobian jacobian(const State&) { return H(); }
+
+ private:
+  static Vector wrap_angles(Vector v) {
+    for (int i = 0; i < kDim; ++i)
+      if (kIndex[i] == Model::THETA) v[i] = wrap_pi(v[i]);
+    return v;
+  }
 };
 }  // namespace detail
 
 /// GPS position in the local ENU plane: z = [px, py] (eq. 5, rows 1-2).
 template <typename Scalar, class M = UsvModel<Scalar>>
-struct GpsPosition : detail::UsvMeasurementBase<M, 2> {
-  using B = detail::UsvMeasurementBase<M, 2>;
-  using Model = typename B::Model;
-  using State = typename B::State;
-  using Vector = typename B::Vector;
-  using Jacobian = typename B::Jacobian;
-  static Vector h(const State& x) { return Vector(x[Model::PX], x[Model::PY]); }
-  static Vector residual(const Vector& a, const Vector& b) { return a - b; }
-  static Vector add(const Vector& z, const Vector& dz) { return z + dz; }
-  static Jacobian H() {
-    Jacobian J = Jacobian::Zero();
-    J(0, Model::PX) = Scalar(1);
-    J(1, Model::PY) = Scalar(1);
-    return J;
-  }
-  static Jacobian jacobian(const State&) { return H(); }
-};
+struct GpsPosition : detail::StateSelection<M, M::PX, M::PY> {};
 
 /// Compass yaw: z = [theta] (ENU yaw, rad; eq. 5 row 3). Residual wrapped to (-pi, pi].
 template <typename Scalar, class M = UsvModel<Scalar>>
-struct CompassYaw : detail::UsvMeasurementBase<M, 1> {
-  using B = detail::UsvMeasurementBase<M, 1>;
-  using Model = typename B::Model;
-  using State = typename B::State;
-  using Vector = typename B::Vector;
-  using Jacobian = typename B::Jacobian;
-  static Vector h(const State& x) { return Vector::Constant(x[Model::THETA]); }
-  static Vector residual(const Vector& a, const Vector& b) {
-    return Vector::Constant(wrap_pi(a[0] - b[0]));
-  }
-  static Vector add(const Vector& z, const Vector& dz) { return Vector::Constant(wrap_pi(z[0] + dz[0])); }
-  static Jacobian H() {
-    Jacobian J = Jacobian::Zero();
-    J(0, Model::THETA) = Scalar(1);
-    return J;
-  }
-  static Jacobian jacobian(const State&) { return H(); }
-};
+struct CompassYaw : detail::StateSelection<M, M::THETA> {};
 
 /// GPS position and compass yaw together: z = [px, py, theta], the paper's eq. 5.
 template <typename Scalar, class M = UsvModel<Scalar>>
-struct GpsPositionYaw : detail::UsvMeasurementBase<M, 3> {
-  using B = detail::UsvMeasurementBase<M, 3>;
-  using Model = typename B::Model;
-  using State = typename B::State;
-  using Vector = typename B::Vector;
-  using Jacobian = typename B::Jacobian;
-  static Vector h(const State& x) { return Vector(x[Model::PX], x[Model::PY], x[Model::THETA]); }
-  static Vector residual(const Vector& a, const Vector& b) {
-    Vector d = a - b;
-    d[2] = wrap_pi(d[2]);
-    return d;
-  }
-  static Vector add(const Vector& z, const Vector& dz) {
-    Vector y = z + dz;
-    y[2] = wrap_pi(y[2]);
-    return y;
-  }
-  static Jacobian H() {  // eq. 5
-    Jacobian J = Jacobian::Zero();
-    J(0, Model::PX) = Scalar(1);
-    J(1, Model::PY) = Scalar(1);
-    J(2, Model::THETA) = Scalar(1);
-    return J;
-  }
-  static Jacobian jacobian(const State&) { return H(); }
-};
+struct GpsPositionYaw : detail::StateSelection<M, M::PX, M::PY, M::THETA> {};
 
 /// GPS ground velocity (from RMC/VTG speed and course) in ENU: z = [vx, vy]. Beyond the paper.
 template <typename Scalar, class M = UsvModel<Scalar>>
-struct GpsVelocityEnu : detail::UsvMeasurementBase<M, 2> {
-  using B = detail::UsvMeasurementBase<M, 2>;
-  using Model = typename B::Model;
-  using State = typename B::State;
-  using Vector = typename B::Vector;
-  using Jacobian = typename B::Jacobian;
-  static Vector h(const State& x) { return Vector(x[Model::VX], x[Model::VY]); }
-  static Vector residual(const Vector& a, const Vector& b) { return a - b; }
-  static Vector add(const Vector& z, const Vector& dz) { return z + dz; }
-  static Jacobian H() {
-    Jacobian J = Jacobian::Zero();
-    J(0, Model::VX) = Scalar(1);
-    J(1, Model::VY) = Scalar(1);
-    return J;
-  }
-  static Jacobian jacobian(const State&) { return H(); }
-};
+struct GpsVelocityEnu : detail::StateSelection<M, M::VX, M::VY> {};
 
 }  // namespace usv_fusion

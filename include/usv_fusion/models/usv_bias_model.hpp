@@ -17,12 +17,15 @@ template <typename Scalar_> struct UsvBiasModel {
   using Scalar = Scalar_;
   using Base = UsvModel<Scalar>;
   static constexpr int kStateDim = 8;
+  static constexpr bool kHasImuBias = true;
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
   using Input = typename Base::Input;
 
+  /// The bias-corrected input; no input (u.present false): no motion, and the biases do not act.
   static Input corrected(const State& x, const Input& u) {
+    if (!u.present) return Input{0, 0, 0, false};
     return Input{u.ax - x[BAX], u.ay - x[BAY], u.yaw_rate - x[BW]};
   }
 
@@ -42,6 +45,12 @@ template <typename Scalar_> struct UsvBiasModel {
     Q(BW, BW) = yaw_rate_bias_psd * dt;
     return Q;
   }
+  static StateCov process_noise(Scalar dt, const NoiseDensities<Scalar>& q) {
+    return process_noise(dt, q.accel_psd, q.yaw_rate_psd, q.accel_bias_psd, q.yaw_rate_bias_psd);
+  }
+
+  /// No IMU: no motion input, and the bias states do not act on the kinematics.
+  static Input zero_motion_input(const State&) { return Input{0, 0, 0, false}; }
 
   static State add(const State& x, const State& dx) { return Base::add_wrapped(x, dx); }
   static State residual(const State& a, const State& b) { return Base::residual_wrapped(a, b); }
@@ -51,9 +60,8 @@ template <typename Scalar_> struct UsvBiasModel {
     const Input c = corrected(x, u);
     StateCov F = StateCov::Identity();
     F.template topLeftCorner<5, 5>() = Base::jacobian(typename Base::State(x.template head<5>()), c, dt);
-    const Scalar th_mid = x[THETA] + Scalar(0.5) * c.yaw_rate * dt;
-    const Scalar cs = std::cos(th_mid), sn = std::sin(th_mid);
-    const Scalar anx = cs * c.ax - sn * c.ay, any = sn * c.ax + cs * c.ay;
+    const MidpointRotation<Scalar> r(x[THETA], c, dt);
+    const Scalar cs = r.c, sn = r.s, anx = r.anx, any = r.any;
     const Scalar dt2 = Scalar(0.5) * dt * dt;
     // d a_n / d bax = -(cos, sin); d a_n / d bay = -(-sin, cos); d a_n / d bw = (-any, anx) * (-dt/2)
     const Scalar dax[2] = {-cs, -sn}, day[2] = {sn, -cs}, dbw[2] = {any * Scalar(0.5) * dt, -anx * Scalar(0.5) * dt};
@@ -66,6 +74,7 @@ template <typename Scalar_> struct UsvBiasModel {
       F(VX + i, BW) = dbw[i] * dt;
     }
     F(THETA, BW) = -dt;
+    if (!u.present) F.template block<5, 3>(0, BAX).setZero();
     return F;
   }
 

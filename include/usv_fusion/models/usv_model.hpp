@@ -21,14 +21,38 @@
 
 namespace usv_fusion {
 
-/// IMU input: body FLU acceleration [m/s^2] and yaw rate about up [rad/s].
+/// IMU input: levelled acceleration along and across the hull (FLU x, y in the local level
+/// frame) [m/s^2] and the yaw rate about the vertical [rad/s] (engine/imu_leveller.hpp).
 template <typename Scalar> struct ImuInput {
   Scalar ax = 0, ay = 0, yaw_rate = 0;
+  bool present = true;  // false: no IMU reading (no motion input; bias states do not act)
+};
+
+/// White-noise densities of the process model (the bias entries are used by UsvBiasModel only).
+template <typename Scalar> struct NoiseDensities {
+  Scalar accel_psd = 0;          // acceleration per ENU axis [m^2/s^3]
+  Scalar yaw_rate_psd = 0;       // [rad^2/s]
+  Scalar accel_bias_psd = 0;     // accelerometer bias random walk [m^2/s^5]
+  Scalar yaw_rate_bias_psd = 0;  // yaw-rate bias random walk [rad^2/s^3]
+};
+
+/// eq. 1 at the interval's midpoint heading: theta_mid = theta + w dt / 2, a_n = R(theta_mid) a_b.
+template <typename Scalar> struct MidpointRotation {
+  Scalar c, s;      // cos, sin of theta_mid
+  Scalar anx, any;  // the rotated acceleration
+  MidpointRotation(Scalar theta, const ImuInput<Scalar>& u, Scalar dt) {
+    const Scalar th_mid = theta + Scalar(0.5) * u.yaw_rate * dt;
+    c = std::cos(th_mid);
+    s = std::sin(th_mid);
+    anx = c * u.ax - s * u.ay;  // eq. 1
+    any = s * u.ax + c * u.ay;
+  }
 };
 
 template <typename Scalar_> struct UsvModel {
   using Scalar = Scalar_;
   static constexpr int kStateDim = 5;  // eq. 2: [px, py, vx, vy, theta]
+  static constexpr bool kHasImuBias = false;
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
@@ -44,18 +68,17 @@ template <typename Scalar_> struct UsvModel {
   /// f() written into the first five entries of y, for any state vector that starts with this
   /// layout (UsvBiasModel keeps its bias entries in y as they are).
   template <class V> static void step_into(const V& x, const Input& u, Scalar dt, V& y) {
-    const Scalar half = Scalar(0.5);
-    const Scalar th_mid = x[THETA] + half * u.yaw_rate * dt;
-    const Scalar c = std::cos(th_mid), s = std::sin(th_mid);
-    const Scalar anx = c * u.ax - s * u.ay;  // eq. 1
-    const Scalar any = s * u.ax + c * u.ay;
-    const Scalar dt2 = half * dt * dt;
-    y[PX] = x[PX] + x[VX] * dt + anx * dt2;
-    y[PY] = x[PY] + x[VY] * dt + any * dt2;
-    y[VX] = x[VX] + anx * dt;
-    y[VY] = x[VY] + any * dt;
+    const MidpointRotation<Scalar> r(x[THETA], u, dt);
+    const Scalar dt2 = Scalar(0.5) * dt * dt;
+    y[PX] = x[PX] + x[VX] * dt + r.anx * dt2;
+    y[PY] = x[PY] + x[VY] * dt + r.any * dt2;
+    y[VX] = x[VX] + r.anx * dt;
+    y[VY] = x[VY] + r.any * dt;
     y[THETA] = wrap_pi(x[THETA] + u.yaw_rate * dt);
   }
+
+  /// The input that produces no motion: zero acceleration and rate (used while the IMU is missing).
+  static Input zero_motion_input(const State&) { return Input{0, 0, 0, false}; }
 
   /// Discrete Q for white acceleration noise (PSD accel_psd [m^2/s^3], same per ENU axis)
   /// and white yaw-rate noise (PSD yaw_rate_psd [rad^2/s]).
@@ -70,6 +93,9 @@ template <typename Scalar_> struct UsvModel {
     Q(VX, VX) = Q(VY, VY) = qvv;
     Q(THETA, THETA) = yaw_rate_psd * dt;
     return Q;
+  }
+  static StateCov process_noise(Scalar dt, const NoiseDensities<Scalar>& q) {
+    return process_noise(dt, q.accel_psd, q.yaw_rate_psd);
   }
 
   // ---- manifold policy: the heading lives on the circle, the rest is Euclidean ----
@@ -92,19 +118,16 @@ template <typename Scalar_> struct UsvModel {
 
   /// df/dx of f() above, for the EKF.
   static StateCov jacobian(const State& x, const Input& u, Scalar dt) {
-    const Scalar th_mid = x[THETA] + Scalar(0.5) * u.yaw_rate * dt;
-    const Scalar c = std::cos(th_mid), s = std::sin(th_mid);
-    const Scalar anx = c * u.ax - s * u.ay;
-    const Scalar any = s * u.ax + c * u.ay;
+    const MidpointRotation<Scalar> r(x[THETA], u, dt);
     // d a_n / d theta = (-any, anx)
     StateCov F = StateCov::Identity();
     const Scalar dt2 = Scalar(0.5) * dt * dt;
     F(PX, VX) = dt;
     F(PY, VY) = dt;
-    F(PX, THETA) = -any * dt2;
-    F(PY, THETA) = anx * dt2;
-    F(VX, THETA) = -any * dt;
-    F(VY, THETA) = anx * dt;
+    F(PX, THETA) = -r.any * dt2;
+    F(PY, THETA) = r.anx * dt2;
+    F(VX, THETA) = -r.any * dt;
+    F(VY, THETA) = r.anx * dt;
     return F;
   }
 

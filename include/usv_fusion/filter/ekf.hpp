@@ -9,8 +9,9 @@
 #include <limits>
 #include <type_traits>
 
-#include "usv_fusion/detail/filter_checks.hpp"
-#include "usv_fusion/filter_status.hpp"
+#include "usv_fusion/filter/checks.hpp"
+#include "usv_fusion/filter/innovation.hpp"
+#include "usv_fusion/filter/status.hpp"
 
 namespace usv_fusion {
 
@@ -63,7 +64,7 @@ template <class Model> class Ekf {
     constexpr int M = Meas::kDim;
     using MCov = typename Meas::Cov;
     UpdateResult<Scalar, M> res;
-    if (!z.allFinite() || !R.allFinite() || std::isnan(gate_nis)) return res;  // fault_non_finite
+    if (!detail::update_inputs_finite(z, R, gate_nis)) return res;  // fault_non_finite
     if (!cov_ok_) {
       res.status = FilterStatus::fault_not_pd;
       return res;
@@ -71,27 +72,8 @@ template <class Model> class Ekf {
     const Eigen::Matrix<Scalar, M, kN> H = Meas::jacobian(x_);
     const Eigen::Matrix<Scalar, kN, M> PHt = P_ * H.transpose();
     MCov S = H * PHt + R;
-    detail::symmetrise(S);
-    res.S = S;
-    res.innovation = Meas::residual(z, Meas::h(x_));
-    if (!S.allFinite() || !res.innovation.allFinite()) {
-      res.status = FilterStatus::fault_non_finite;
-      return res;
-    }
-    Eigen::LLT<MCov> llt(S);
-    if (llt.info() != Eigen::Success) {
-      res.status = FilterStatus::fault_not_pd;
-      return res;
-    }
-    res.nis = res.innovation.dot(llt.solve(res.innovation));
-    if (!std::isfinite(res.nis)) {
-      res.status = FilterStatus::fault_non_finite;
-      return res;
-    }
-    if (res.nis > gate_nis) {
-      res.status = FilterStatus::rejected;
-      return res;
-    }
+    Eigen::LLT<MCov> llt;
+    if (!detail::gate_innovation<Meas>(z, Meas::h(x_), S, gate_nis, res, llt)) return res;
     const Eigen::Matrix<Scalar, kN, M> K = llt.solve(PHt.transpose()).transpose();
     const State m = Model::add(x_, K * res.innovation);
     const StateCov IKH = StateCov::Identity() - K * H;

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <type_traits>
 
-#include "usv_fusion/filter_status.hpp"
+#include "usv_fusion/filter/status.hpp"
 
 namespace usv_fusion::detail {
 

@@ -9,13 +9,15 @@ namespace usv_fusion {
 
 /// Merwe scaling parameters. lambda = alpha^2 (n + kappa) - n (paper, after eq. 14).
 ///
-/// Default alpha = 1, beta = 2, kappa = 0 (lambda = 0): W0m = 0, W0c = 2, Wi = 1/(2n) = 0.1,
-/// sigma points at +-sqrt(n) = +-2.24 sigma. All weights are non-negative, so the predicted
-/// covariance (eq. 11) is a positive combination of outer products plus Q and stays PSD by
-/// construction, also in float. The often quoted alpha = 1e-3 gives W0m ~ -1e6: the mean
-/// and covariance then cancel ~6 significant digits, which float (7 digits) cannot afford.
-/// The price of alpha = 1: sigma points of the heading spread over 2.24 sigma_theta, so the
-/// wrapped mean is right while sigma_theta < ~80 deg (pi / 2.24).
+/// Default alpha = 1, beta = 2, kappa = 0 (lambda = 0): W0m = 0, W0c = 2, Wi = 1/(2n), sigma
+/// points at +-sqrt(n) sigma. For the product's 8-state engine (UsvBiasModel) that is Wi = 0.0625
+/// and +-2.83 sigma; for the paper's 5-state model Wi = 0.1 and +-2.24 sigma. All weights are
+/// non-negative, so the predicted covariance (eq. 11) is a positive combination of outer
+/// products plus Q and stays PSD by construction, also in float. The often quoted alpha = 1e-3
+/// gives W0m ~ -1e6: the mean and covariance then cancel ~6 significant digits, which float
+/// (7 digits) cannot afford. The price of alpha = 1: sigma points of the heading spread over
+/// sqrt(n) sigma_theta, so the wrapped mean is right while sigma_theta < pi / sqrt(n): ~64 deg
+/// for n = 8 (~80 deg for n = 5).
 template <typename Scalar> struct UkfParams {
   Scalar alpha = Scalar(1);
   Scalar beta = Scalar(2);

@@ -1,0 +1,325 @@
+#pragma once
+// BasicFusionEngine: typed sensor samples in (receive-time order), NavState out (DESIGN.md data
+// flow). An orchestrator of parts that each own one policy:
+//   TimeBase         the decision per sample's time (apply, drop, confirmed jump, gap, new base)
+//   Propagator       IMU hold and its timeout, Q, sub-steps (eqs. 6-11)
+//   ImuLeveller      the 3-D form of eq. 1: the specific force levelled, the yaw rate about the vertical
+//   GpsPolicy        usability, R, GST, epochs, plausibility of fixes and velocities
+//   CompassPolicy    one heading type per compass, the magnetic variation in force
+//   Initialiser      confirmed fixes + heading -> initial state and covariance
+//   GatedChannel<M>  the gate, the run of rejections and the reset, per measurement (eq. 5 rows)
+//   NavStateBuilder  the output state and its flags
+// Every push() ends in exactly one SampleOutcome, counted in one place. No heap allocation after
+// construction.
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include "usv_fusion/angles.hpp"
+#include "usv_fusion/engine/compass_policy.hpp"
+#include "usv_fusion/engine/config.hpp"
+#include "usv_fusion/engine/config_validation.hpp"
+#include "usv_fusion/engine/counters.hpp"
+#include "usv_fusion/engine/gated_channel.hpp"
+#include "usv_fusion/engine/gps_policy.hpp"
+#include "usv_fusion/engine/imu_leveller.hpp"
+#include "usv_fusion/engine/initialiser.hpp"
+#include "usv_fusion/engine/nav_state_builder.hpp"
+#include "usv_fusion/engine/propagator.hpp"
+#include "usv_fusion/engine/time_base.hpp"
+#include "usv_fusion/filter/ukf.hpp"
+#include "usv_fusion/geodesy.hpp"
+#include "usv_fusion/models/measurements.hpp"
+#include "usv_fusion/models/usv_bias_model.hpp"
+#include "usv_fusion/models/usv_model.hpp"
+#include "usv_fusion/nav_state.hpp"
+#include "usv_fusion/samples.hpp"
+
+namespace usv_fusion {
+
+namespace detail {
+template <class F> struct filter_model;
+template <template <class> class F, class M> struct filter_model<F<M>> {
+  using type = M;
+};
+template <class Filter> Filter make_filter(const EngineConfig& c) {
+  if constexpr (std::is_constructible_v<Filter, UkfParams<double>>) {
+    return Filter(UkfParams<double>{c.ukf.alpha, c.ukf.beta, c.ukf.kappa});
+  } else {
+    return Filter();
+  }
+}
+}  // namespace detail
+
+/// Filter: Ukf<M> or Ekf<M> with M = UsvBiasModel<double> (the product) or the paper's UsvModel<double>.
+template <class Filter> class BasicFusionEngine {
+ public:
+  using Model = typename detail::filter_model<Filter>::type;
+  using State = typename Model::State;
+  using StateCov = typename Model::StateCov;
+  using Input = typename Model::Input;
+
+  explicit BasicFusionEngine(const EngineConfig& config = {})
+      : cfg_(checked(config)), filter_(detail::make_filter<Filter>(cfg_)), time_(cfg_.timing), propagator_(cfg_),
+        leveller_(cfg_.imu), gps_(cfg_.gps, cfg_.plausibility), compass_(cfg_.compass), init_(cfg_),
+        gps_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
+        vel_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_accel_mps2),
+        heading_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections,
+                         deg2rad(cfg_.plausibility.max_turn_rate_dps)),
+        builder_(cfg_) {
+    if (cfg_.datum.use_configured) plane_.emplace(cfg_.datum.lat_deg, cfg_.datum.lon_deg, cfg_.datum.alt_m);
+  }
+
+  /// One sample, in receive-time order. Counted in exactly one counter (counters()).
+  void push(const SensorSample& s) {
+    ++counters_[std::visit([this](const auto& v) { return this->handle(v); }, s)];
+  }
+  template <class Sample, class = std::enable_if_t<!std::is_same_v<Sample, SensorSample>>>
+  void push(const Sample& s) {
+    ++counters_[handle(s)];
+  }
+
+  bool initialised() const { return initialised_; }
+  double time() const { return time_.time(); }
+  const EngineCounters& counters() const { return counters_; }
+  const EngineConfig& config() const { return cfg_; }
+  const Filter& filter() const { return filter_; }
+  /// The magnetic variation used for the last magnetic heading, and where it came from.
+  const MagneticVariation& magnetic_variation() const { return compass_.variation(); }
+
+  /// The state at the engine's time (the last sample's).
+  NavState state() const { return build(filter_, time(), aiding(time())); }
+
+  /// The state predicted to t, leaving the engine unchanged; constant time. Earlier t: state().
+  /// Beyond timing.max_horizon_s past the last sample: the last state, flagged kNavStale.
+  NavState state_at(double t) const {
+    if (!initialised_ || !(t > time())) return state();
+    AidingStatus a = aiding(t);
+    if (t - time() > cfg_.timing.max_horizon_s) {
+      a.stale = true;
+      return build(filter_, t, a);
+    }
+    Filter f = filter_;
+    if (!propagator_.predict_bounded(f, time(), t)) {
+      a.fault = true;
+      return build(filter_, time(), a);
+    }
+    return build(f, t, a);
+  }
+
+ private:
+  using PositionChannel = GatedChannel<GpsPosition<double, Model>>;
+  using VelocityChannel = GatedChannel<GpsVelocityEnu<double, Model>>;
+  using HeadingChannel = GatedChannel<CompassYaw<double, Model>>;
+
+  static EngineConfig checked(const EngineConfig& c) {
+    const std::string err = validate(c);
+    if (!err.empty()) throw std::invalid_argument("FusionEngine config: " + err);
+    return c;
+  }
+
+  SampleOutcome handle(const ImuSample& s) {
+    if (!s.accel_mps2.allFinite() || !s.gyro_rps.allFinite() || !std::isfinite(s.t)) return SampleOutcome::non_finite;
+    if (!(s.accel_mps2.norm() <= cfg_.imu.max_accel_mps2) || !(s.gyro_rps.norm() <= cfg_.imu.max_rate_rps))
+      return SampleOutcome::imu_rejected;
+    const LevelledImu l = leveller_(s);
+    if (!(std::hypot(l.ax, l.ay) <= cfg_.plausibility.max_accel_mps2) ||
+        !(std::abs(l.yaw_rate) <= deg2rad(cfg_.plausibility.max_turn_rate_dps)))
+      return SampleOutcome::imu_implausible;
+    const Input u{l.ax, l.ay, l.yaw_rate};
+    const Input interval = propagator_.interval_input(s.t, u);
+    if (auto drop = advance(s.t, std::nullopt, &interval)) return *drop;
+    propagator_.hold(s.t, u);
+    return SampleOutcome::imu_used;
+  }
+
+  SampleOutcome handle(const GpsNoise& s) {
+    if (!std::isfinite(s.t) || !(s.std_lat_m >= 0) || !(s.std_lon_m >= 0) || !std::isfinite(s.std_lat_m) ||
+        !std::isfinite(s.std_lon_m))
+      return SampleOutcome::non_finite;
+    gps_.note_gst(s);
+    return SampleOutcome::gst_received;
+  }
+
+  SampleOutcome handle(const GpsFix& s) {
+    if (!std::isfinite(s.t)) return SampleOutcome::non_finite;
+    if (s.has_position() && !(std::abs(s.lat_deg) <= 90.0 && std::abs(s.lon_deg) <= 180.0))
+      return SampleOutcome::non_finite;
+    if (auto drop = advance(s.t, s.utc_s)) return *drop;
+    if (s.mag_variation_deg) compass_.note_gps_variation(*s.mag_variation_deg);
+    if (auto r = gps_.unusable(s)) return *r;
+    if (gps_.redundant(s)) return SampleOutcome::gps_redundant;
+    gps_.note_used(s);
+    if (s.utc_s) time_.note_fix_utc(s.t, *s.utc_s);
+    const Eigen::Vector2d sd = gps_.std_en(s);
+    if (!initialised_) {
+      init_.offer_fix(s.t, s.lat_deg, s.lon_deg, sd);
+      try_initialise();
+      return SampleOutcome::waiting_for_init;
+    }
+    const Eigen::Vector2d z = plane_->to_en(s.lat_deg, s.lon_deg);
+    if (gps_.implausible(s.t, z, sd)) return SampleOutcome::gps_implausible;
+    const Eigen::Matrix2d R = sd.cwiseAbs2().asDiagonal();
+    const SampleOutcome o = measure(gps_channel_, s.t, z, R, last_gps_used_t_, SampleOutcome::gps_used,
+                                    SampleOutcome::gps_gated, counters_.gps_resets);
+    if (last_gps_used_t_ == time()) gps_.note_position(s.t, z, sd);
+    return o;
+  }
+
+  SampleOutcome handle(const GpsVelocity& s) {
+    if (!std::isfinite(s.t) || !std::isfinite(s.speed_mps) || s.speed_mps < 0 ||
+        (s.course_true_deg && !std::isfinite(*s.course_true_deg)) || (s.vel_en_mps && !s.vel_en_mps->allFinite()))
+      return SampleOutcome::non_finite;
+    if (auto drop = advance(s.t, s.utc_s)) return *drop;
+    gps_.note_seen(s);
+    Eigen::Vector2d z;
+    if (auto r = gps_.unusable(s, z)) return *r;
+    if (gps_.redundant(s)) return SampleOutcome::velocity_redundant;
+    gps_.note_used(s);
+    if (!initialised_) {
+      init_.offer_velocity(s.t, z);
+      try_initialise();
+      return SampleOutcome::waiting_for_init;
+    }
+    if (!cfg_.gps.use_velocity) return SampleOutcome::velocity_unusable;
+    const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * (gps_.velocity_std() * gps_.velocity_std());
+    double unused_t = 0.0;
+    return measure(vel_channel_, s.t, z, R, unused_t, SampleOutcome::velocity_used, SampleOutcome::velocity_gated,
+                   counters_.velocity_resets);
+  }
+
+  SampleOutcome handle(const CompassHeading& s) {
+    if (!std::isfinite(s.t) || !std::isfinite(s.heading_deg) ||
+        (s.variation_deg && !std::isfinite(*s.variation_deg)))
+      return SampleOutcome::non_finite;
+    if (auto drop = advance(s.t)) return *drop;
+    if (compass_.redundant(s)) return SampleOutcome::compass_redundant;
+    const Eigen::Matrix<double, 1, 1> z(heading_deg_to_yaw(compass_.true_heading_deg(s)));
+    const double sd = deg2rad(cfg_.compass.std_deg);
+    if (!initialised_) {
+      init_.offer_yaw(s.t, z[0], sd);
+      try_initialise();
+      return SampleOutcome::waiting_for_init;
+    }
+    const Eigen::Matrix<double, 1, 1> R(sd * sd);
+    return measure(heading_channel_, s.t, z, R, last_compass_used_t_, SampleOutcome::compass_used,
+                   SampleOutcome::compass_gated, counters_.compass_resets);
+  }
+
+  /// Moves the engine to time t as TimeBase decides; the outcome that drops the sample, or nullopt.
+  /// imu_interval: the input for the interval that ends at an IMU sample.
+  std::optional<SampleOutcome> advance(double t, std::optional<double> utc_s = std::nullopt,
+                                       const Input* imu_interval = nullptr) {
+    switch (time_.decide(t, utc_s)) {
+      case TimeDecision::out_of_order: return SampleOutcome::out_of_order;
+      case TimeDecision::suspect: return SampleOutcome::time_suspect;
+      case TimeDecision::apply_at_filter_time: return std::nullopt;
+      case TimeDecision::gap: ++counters_.gap_reinits; return reinitialise(t);
+      case TimeDecision::new_base: ++counters_.time_resets; return reinitialise(t);
+      case TimeDecision::jump: ++counters_.time_jumps; break;
+      case TimeDecision::first:
+      case TimeDecision::apply: break;
+    }
+    if (initialised_ && t > time()) {
+      const bool ok = imu_interval ? propagator_.predict(filter_, time(), t, *imu_interval)
+                                   : propagator_.predict(filter_, time(), t);
+      if (!ok) {
+        ++counters_.fault_reinits;
+        reinitialise(t);
+        return SampleOutcome::filter_faults;
+      }
+    }
+    time_.commit(t);
+    return std::nullopt;
+  }
+
+  /// One gated update through its channel; the sample's outcome.
+  template <class Channel, class Vec, class Cov>
+  SampleOutcome measure(Channel& ch, double t, const Vec& z, const Cov& R, double& last_used_t, SampleOutcome used,
+                        SampleOutcome gated, std::uint64_t& resets) {
+    switch (ch.update(filter_, t, z, R)) {
+      case ChannelResult::used: last_used_t = time(); return used;
+      case ChannelResult::gated: return gated;
+      case ChannelResult::refused: ++counters_.resets_refused; return gated;
+      case ChannelResult::reset: ++resets; last_used_t = time(); return gated;
+      case ChannelResult::fault: break;
+    }
+    fault_since_init_ = true;
+    return SampleOutcome::filter_faults;
+  }
+
+  void try_initialise() {
+    if (!init_.position_confirmed(time())) return;
+    if (!plane_) plane_.emplace(init_.lat_deg(), init_.lon_deg(), 0.0);  // the origin: a confirmed fix
+    State x;
+    StateCov P;
+    if (!init_.build(time(), *plane_, x, P)) return;
+    if (filter_.reset(x, P) != FilterStatus::ok) {
+      fault_since_init_ = true;
+      return;
+    }
+    initialised_ = true;
+    fault_since_init_ = false;
+    last_gps_used_t_ = init_.fix_time();
+    last_compass_used_t_ = init_.yaw_time();
+    gps_.note_position(init_.fix_time(), x.template head<2>(), P.template topLeftCorner<2, 2>().diagonal().cwiseSqrt());
+    gps_channel_.clear();
+    vel_channel_.clear();
+    heading_channel_.clear();
+    ++counters_.initialisations;
+  }
+
+  /// Forget the state (not the origin): a new initialisation from confirmed fixes follows.
+  std::optional<SampleOutcome> reinitialise(double t) {
+    initialised_ = false;
+    time_.restart(t);
+    propagator_.reset();
+    leveller_.reset();
+    gps_.reset();
+    compass_.reset();
+    init_.reset();
+    return std::nullopt;
+  }
+
+  AidingStatus aiding(double t) const {
+    AidingStatus a;
+    a.gps_used_t = last_gps_used_t_;
+    a.compass_used_t = last_compass_used_t_;
+    a.imu_fresh = propagator_.fresh(t);
+    a.fault = fault_since_init_;
+    return a;
+  }
+
+  NavState build(const Filter& f, double t, const AidingStatus& a) const {
+    return builder_.template build<Model>(f.state(), f.covariance(), t, initialised_ ? &*plane_ : nullptr, a);
+  }
+
+  EngineConfig cfg_;
+  Filter filter_;
+  TimeBase time_;
+  Propagator<Model> propagator_;
+  ImuLeveller leveller_;
+  GpsPolicy gps_;
+  CompassPolicy compass_;
+  Initialiser<Model> init_;
+  PositionChannel gps_channel_;
+  VelocityChannel vel_channel_;
+  HeadingChannel heading_channel_;
+  NavStateBuilder builder_;
+  std::optional<LocalTangentPlane> plane_;
+  EngineCounters counters_;
+  bool initialised_ = false;
+  bool fault_since_init_ = false;
+  double last_gps_used_t_ = -std::numeric_limits<double>::infinity();
+  double last_compass_used_t_ = -std::numeric_limits<double>::infinity();
+};
+
+/// The product's engine: the paper's UKF on the paper's model with the IMU biases estimated.
+using FusionEngine = BasicFusionEngine<Ukf<UsvBiasModel<double>>>;
+/// The paper's filter exactly: UKF on the 5-state model of eq. 2 and 4.
+using PaperFusionEngine = BasicFusionEngine<Ukf<UsvModel<double>>>;
+
+}  // namespace usv_fusion
