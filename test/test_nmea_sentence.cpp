@@ -1,11 +1,14 @@
 // Sentence validation: checksum classes, talkers, proprietary, length bound, field helpers.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
 
 #include <usv_fusion/nmea/fields.hpp>
 #include <usv_fusion/nmea/messages.hpp>
 #include <usv_fusion/nmea/sentence.hpp>
+
+#include "input_test_util.hpp"
 
 using namespace usv_fusion::nmea;
 
@@ -144,12 +147,18 @@ TEST(Fields, LatLonUtcEastPositive) {
   EXPECT_NEAR(*v, -93.750558640833, 1e-12);
   EXPECT_EQ(opt_lat_lon("", "", true, v), Error::none);
   EXPECT_FALSE(v);
-  EXPECT_EQ(opt_lat_lon("4134.4", "", true, v), Error::bad_field);
+  // every defect of a coordinate is bad_coordinate (bad_field before issue 7)
+  EXPECT_EQ(opt_lat_lon("4134.4", "", true, v), Error::bad_coordinate);
   EXPECT_FALSE(v);
-  EXPECT_EQ(opt_lat_lon("4134.4", "E", true, v), Error::bad_field);
-  EXPECT_EQ(opt_lat_lon("9134.4", "N", true, v), Error::bad_field);
-  EXPECT_EQ(opt_lat_lon("18100.0", "E", false, v), Error::bad_field);
-  EXPECT_EQ(opt_lat_lon("-4134.4", "N", true, v), Error::bad_field);
+  EXPECT_EQ(opt_lat_lon("4134.4", "E", true, v), Error::bad_coordinate);
+  EXPECT_EQ(opt_lat_lon("9134.4", "N", true, v), Error::bad_coordinate);
+  EXPECT_EQ(opt_lat_lon("18100.0", "E", false, v), Error::bad_coordinate);
+  EXPECT_EQ(opt_lat_lon("-4134.4", "N", true, v), Error::bad_coordinate);
+  EXPECT_EQ(opt_lat_lon("8960.0000", "N", true, v), Error::bad_coordinate);  // minutes = 60, before a fix
+  EXPECT_FALSE(v);
+  EXPECT_EQ(opt_lat_lon("17960.0000", "W", false, v), Error::bad_coordinate);
+  EXPECT_EQ(opt_lat_lon("4134.4", "NN", true, v), Error::bad_coordinate);
+  EXPECT_EQ(opt_lat_lon("", "X", true, v), Error::bad_coordinate);
   EXPECT_EQ(opt_lat_lon("9000.0", "S", true, v), Error::none);
   EXPECT_DOUBLE_EQ(*v, -90.0);
   EXPECT_EQ(opt_utc("235959.99", v), Error::none);
@@ -189,4 +198,63 @@ TEST(Messages, ParseMessageKeepsRawValues) {
   ASSERT_EQ(parse_sentence("$GPGSV,3,2,12,18,50,135,50,19,15,291,46,21,59,069,51,22,30,169,49*75", s), Error::none);
   EXPECT_EQ(parse_message(s, m), Error::unsupported);
   EXPECT_TRUE(std::holds_alternative<std::monostate>(m));
+}
+
+TEST(Fields, UtcIsExactlyHhmmssWithOptionalFraction) {
+  std::optional<double> v;
+  // accepted: hhmmss and hhmmss.s+ (any number of fraction digits), a leap second
+  EXPECT_EQ(opt_utc("123400", v), Error::none);
+  EXPECT_DOUBLE_EQ(*v, 12 * 3600 + 34 * 60);
+  EXPECT_EQ(opt_utc("123400.5", v), Error::none);
+  EXPECT_DOUBLE_EQ(*v, 12 * 3600 + 34 * 60 + 0.5);
+  EXPECT_EQ(opt_utc("135651.997", v), Error::none);
+  EXPECT_DOUBLE_EQ(*v, 13 * 3600 + 56 * 60 + 51.997);
+  EXPECT_EQ(opt_utc("000000.00000001", v), Error::none);
+  EXPECT_EQ(opt_utc("235960.5", v), Error::none);  // leap second
+  EXPECT_DOUBLE_EQ(*v, 86400.5);
+  // "1234.5" used to be read as 12:34:00.5
+  for (const char* bad : {"1234.5", "12345.5", "1234.56", "123456.", "123456..1", "123456.1.2", "123456.-1",
+                          "123456.+1", "123456e1", "1234567", "12345", "+23456", "-23456", " 23456", "12 456",
+                          "123461", "126000", "240000", "12:34:56", "123456.x", "123456,1"}) {
+    EXPECT_EQ(opt_utc(bad, v), Error::bad_field) << bad;
+    EXPECT_FALSE(v) << bad;
+  }
+}
+
+TEST(Errors, EveryTokenHasAName) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < kNumErrors; ++i) {
+    const std::string n = to_string(static_cast<Error>(i));
+    EXPECT_NE(n, "unknown") << i;
+    EXPECT_TRUE(names.insert(n).second) << "duplicate " << n;
+  }
+  EXPECT_STREQ(to_string(Error::bad_coordinate), "bad_coordinate");
+}
+
+TEST(Sentence, PeekAddressReadsTalkerAndTypeOfAFailedSentence) {
+  const struct {
+    const char* line;
+    Error error;
+    const char* talker;
+    const char* type;
+  } cases[] = {
+      {"$HEHDT,4.0,T*2C", Error::checksum, "HE", "HDT"},
+      {"$HEHDT,4.0,T", Error::no_checksum, "HE", "HDT"},
+      {"$$GNGGA,1,2*00", Error::checksum, "GN", "GGA"},
+      {"$GPGGA,030130$GPGLL,2638.1728,N,08011.3893,W,030131.000,A,A*41", Error::cut_off, "GP", "GGA"},
+      {"$GPBOD,,T,,M,,*", Error::empty_checksum, "GP", "BOD"},
+      {"$PGRME,15.0,M*00", Error::checksum, "P", "GRME"},
+      {"!AIVDM,1,1,,B,13aG,0*00", Error::checksum, "AI", "VDM"},
+      {"$HEHDT*2C", Error::checksum, "HE", "HDT"},
+  };
+  for (const auto& c : cases) {
+    Sentence s;
+    EXPECT_EQ(parse_sentence(c.line, s), c.error) << c.line;
+    ASSERT_TRUE(peek_address(c.line, s)) << c.line;
+    EXPECT_EQ(s.talker, c.talker) << c.line;
+    EXPECT_EQ(s.type, c.type) << c.line;
+  }
+  Sentence s;
+  for (const char* unreadable : {"garbage", ",1.7,-30.40,M,*7D", "$", "$GP,1*00", "$gpgga,1*00", "$GPG\x01GA,1*00", ""})
+    EXPECT_FALSE(peek_address(unreadable, s)) << unreadable;
 }

@@ -2,22 +2,35 @@
 // SampleDecoder: one NMEA / VectorNav sentence in, up to two typed samples (samples.hpp) out.
 //
 // Outcome rules (every sentence is counted exactly once in DecodeCounters):
-//   - invalid sentence or field               -> error != none, count 0, rejected[error]++
+//   - invalid sentence or required field      -> error != none, count 0, rejected[error]++
 //   - valid, but a type not decoded here       -> Error::unsupported (GSV, ZDA, RMB, proprietary
-//     (GSV, ZDA, proprietary $P..., AIS '!')      $P..., AIS '!', ...), count 0, rejected[unsupported]++
+//                                                 $P..., AIS '!', ...), count 0, rejected[unsupported]++
 //   - a decoded type (messages.hpp)            -> error none, accepted[type]++, and
 //       GGA, GLL -> GpsFix (always; position_valid=false and lat/lon NaN without a fix)
-//       RMC      -> GpsFix (always) + GpsVelocity (when valid and speed present)
-//       VTG      -> GpsVelocity (when speed present and mode not N/S/M)
+//       RMC      -> GpsFix (always) + GpsVelocity (when the fix is valid and speed present)
+//       VTG      -> GpsVelocity (when speed present and the mode, if sent, is a measurement)
 //       GST      -> GpsNoise (when std_lat and std_lon present)
 //       HDT/HDM/HDG -> CompassHeading (when heading present)
 //       VNYMR/VNIMU -> ImuSample in FLU
 //       GSA      -> nothing (validated only)
-//     a decoded type that yields nothing (all-empty no-fix VTG/HDT, GSA) also bumps no_sample.
+//     a decoded type that yields nothing (all-empty no-fix VTG/HDT, GSA) also bumps no_sample;
+//     informative fields left absent (gps.hpp) add to informative_dropped, GSA values after
+//     VDOP that are not a system ID to gsa_unknown_trailing.
+//
+// Fix validity, one rule for every sentence type. quality is the GGA fix quality or the FAA mode
+// letter (faa_mode_quality), set on every GpsFix / GpsVelocity whose sentence carries one.
+// position_valid = lat and lon present, the receiver does not say void / no fix (RMC, GLL status
+// 'A'; RMC navigational status not 'V'; GGA quality sent), and the quality, when sent, is a
+// measurement (samples.hpp is_measurement: GPS, DGPS, PPS, RTK fixed / float). So modes E (dead
+// reckoning), M (manual), S (simulator), N (none) and GGA qualities 0, 6, 7, 8 never give
+// position_valid=true; their quality is still set, so the engine can tell why.
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
 #include <usv_fusion/angles.hpp>
 #include <usv_fusion/nmea/messages.hpp>
@@ -33,6 +46,7 @@ struct DecodeResult {
   Error error = Error::none;
   int count = 0;                          // valid entries in samples
   std::array<SensorSample, 2> samples{};  // RMC can yield a GpsFix and a GpsVelocity
+  int informative_dropped = 0;            // informative fields of this sentence left absent (gps.hpp)
   bool ok() const { return error == Error::none; }
 };
 
@@ -41,6 +55,12 @@ struct DecodeCounters {
   std::array<std::uint64_t, kNumErrors> rejected{};         // by Error (index 0 unused)
   std::uint64_t samples = 0;    // samples produced
   std::uint64_t no_sample = 0;  // accepted sentences that produced no sample
+  /// Informative fields (gps.hpp: e.g. RMC variation, mode, date) that were malformed, out of
+  /// range or misplaced in accepted sentences: left absent, the sentence kept.
+  std::uint64_t informative_dropped = 0;
+  /// GSA values after VDOP that are not an NMEA 4.11 system ID (a receiver's own extra value,
+  /// e.g. a 4th DOP): ignored, the sentence kept.
+  std::uint64_t gsa_unknown_trailing = 0;
   std::uint64_t accepted_of(SentenceType t) const { return accepted[static_cast<std::size_t>(t)]; }
   std::uint64_t rejected_of(Error e) const { return rejected[static_cast<std::size_t>(e)]; }
   std::uint64_t accepted_total() const {
@@ -56,10 +76,15 @@ struct DecodeCounters {
   std::uint64_t total() const { return accepted_total() + rejected_total(); }
 };
 
-/// Fix qualities that are a measured position (GGA 1..6); manual (7) and simulation (8) are not.
-constexpr bool is_measured_fix(int quality) { return quality >= 1 && quality <= 6; }
-/// FAA mode letters that mean a measured position (NMEA 2.3+); '\0' = not sent.
-constexpr bool is_measured_mode(char mode) { return mode != 'N' && mode != 'S' && mode != 'M'; }
+/// The decoder's one notion of a measured fix: a quality that is a measurement, or none sent
+/// (an RMC/GLL/VTG older than NMEA 2.3 has no mode; its status field alone decides).
+constexpr bool measured_or_unsent(const std::optional<FixQuality>& q) { return !q || is_measurement(*q); }
+
+/// GGA quality field 0..8 as FixQuality; absent when not sent.
+constexpr std::optional<FixQuality> gga_quality(const std::optional<int>& q) {
+  if (!q || *q < 0 || *q > 8) return std::nullopt;
+  return static_cast<FixQuality>(*q);
+}
 
 // --- message -> sample conversions (pure functions, usable on their own) ---
 
@@ -67,19 +92,21 @@ inline GpsFix to_fix(const GgaMessage& m, double t) {
   GpsFix f;
   f.t = t;
   f.utc_s = m.utc_s;
-  f.position_valid = m.lat_deg && m.lon_deg && m.fix_quality && is_measured_fix(*m.fix_quality);
+  f.quality = gga_quality(m.fix_quality);
+  f.position_valid = m.lat_deg && m.lon_deg && f.quality && is_measurement(*f.quality);
   f.lat_deg = m.lat_deg.value_or(std::numeric_limits<double>::quiet_NaN());
   f.lon_deg = m.lon_deg.value_or(std::numeric_limits<double>::quiet_NaN());
   f.origin = Origin::gga;
-  if (m.fix_quality) f.quality = static_cast<FixQuality>(*m.fix_quality);
   f.num_sats = m.num_sats;
   f.hdop = m.hdop;
   f.alt_m = m.alt_m;
   return f;
 }
 
+/// An RMC whose receiver claims a measured fix: status 'A', navigational status not 'V',
+/// mode (when sent) a measurement. Its position and velocity are then usable.
 inline bool rmc_valid(const RmcMessage& m) {
-  return m.status == 'A' && is_measured_mode(m.mode) && m.nav_status != 'V';
+  return m.status == 'A' && m.nav_status != 'V' && measured_or_unsent(faa_mode_quality(m.mode));
 }
 
 inline GpsFix to_fix(const RmcMessage& m, double t) {
@@ -99,11 +126,11 @@ inline GpsFix to_fix(const GllMessage& m, double t) {
   GpsFix f;
   f.t = t;
   f.utc_s = m.utc_s;
-  f.position_valid = m.status == 'A' && is_measured_mode(m.mode) && m.lat_deg && m.lon_deg;
+  f.quality = faa_mode_quality(m.mode);
+  f.position_valid = m.status == 'A' && measured_or_unsent(f.quality) && m.lat_deg && m.lon_deg;
   f.lat_deg = m.lat_deg.value_or(std::numeric_limits<double>::quiet_NaN());
   f.lon_deg = m.lon_deg.value_or(std::numeric_limits<double>::quiet_NaN());
   f.origin = Origin::gll;
-  f.quality = faa_mode_quality(m.mode);
   return f;
 }
 
@@ -146,6 +173,88 @@ inline ImuSample to_imu(const VnimuMessage& m, double t) {
   return s;
 }
 
+/// RMC velocity: only from a valid fix (rmc_valid) with a speed.
+inline std::optional<GpsVelocity> to_velocity(const RmcMessage& m, double t) {
+  if (!rmc_valid(m) || !m.sog_mps) return std::nullopt;
+  GpsVelocity v;
+  v.t = t;
+  v.utc_s = m.utc_s;
+  v.speed_mps = *m.sog_mps;
+  v.course_true_deg = m.cog_deg;
+  v.origin = Origin::rmc;
+  v.quality = faa_mode_quality(m.mode);
+  return v;
+}
+
+/// VTG velocity: a speed, and the mode (when sent) a measurement.
+inline std::optional<GpsVelocity> to_velocity(const VtgMessage& m, double t) {
+  const auto q = faa_mode_quality(m.mode);
+  if (!m.sog_mps || !measured_or_unsent(q)) return std::nullopt;
+  GpsVelocity v;
+  v.t = t;
+  v.speed_mps = *m.sog_mps;
+  v.course_true_deg = m.cog_true_deg;
+  v.origin = Origin::vtg;
+  v.quality = q;
+  return v;
+}
+
+inline std::optional<GpsNoise> to_noise(const GstMessage& m, double t) {
+  if (!m.std_lat_m || !m.std_lon_m) return std::nullopt;
+  GpsNoise n;
+  n.t = t;
+  n.std_lat_m = *m.std_lat_m;
+  n.std_lon_m = *m.std_lon_m;
+  n.std_alt_m = m.std_alt_m;
+  return n;
+}
+
+inline std::optional<CompassHeading> to_heading(const HdtMessage& m, double t) {
+  if (!m.heading_true_deg) return std::nullopt;
+  CompassHeading h;
+  h.t = t;
+  h.heading_deg = *m.heading_true_deg;
+  h.is_true = true;
+  h.origin = Origin::hdt;
+  return h;
+}
+
+inline std::optional<CompassHeading> to_heading(const HdmMessage& m, double t) {
+  if (!m.heading_mag_deg) return std::nullopt;
+  CompassHeading h;
+  h.t = t;
+  h.heading_deg = *m.heading_mag_deg;
+  h.is_true = false;
+  h.origin = Origin::hdm;
+  return h;
+}
+
+// --- message -> the samples of one DecodeResult: one overload per message type ---
+
+namespace detail {
+template <class S> void add_sample(DecodeResult& r, S&& sample) {
+  r.samples[static_cast<std::size_t>(r.count++)] = std::forward<S>(sample);
+}
+template <class S> void add_sample(DecodeResult& r, std::optional<S>&& sample) {
+  if (sample) add_sample(r, std::move(*sample));
+}
+}  // namespace detail
+
+inline void to_samples(const GgaMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_fix(m, t)); }
+inline void to_samples(const RmcMessage& m, double t, DecodeResult& r) {
+  detail::add_sample(r, to_fix(m, t));
+  detail::add_sample(r, to_velocity(m, t));
+}
+inline void to_samples(const VtgMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_velocity(m, t)); }
+inline void to_samples(const GllMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_fix(m, t)); }
+inline void to_samples(const GsaMessage&, double, DecodeResult&) {}  // validated only
+inline void to_samples(const GstMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_noise(m, t)); }
+inline void to_samples(const HdtMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_heading(m, t)); }
+inline void to_samples(const HdmMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_heading(m, t)); }
+inline void to_samples(const HdgMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_heading(m, t)); }
+inline void to_samples(const VnymrMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_imu(m, t)); }
+inline void to_samples(const VnimuMessage& m, double t, DecodeResult& r) { detail::add_sample(r, to_imu(m, t)); }
+
 class SampleDecoder {
  public:
   explicit SampleDecoder(DecodeOptions opt = {}) : opt_(opt) {}
@@ -157,7 +266,13 @@ class SampleDecoder {
     r.error = parse_sentence(sentence, s, opt_.lenient_checksum);
     if (r.error == Error::none) {
       const SentenceType type = sentence_type(s);
-      r.error = decode_type(type, s, t_receive, r);
+      r.error = parse_typed(type, s, [this, &r, t_receive](const auto& m) {
+        to_samples(m, t_receive, r);
+        r.informative_dropped = informative_dropped(m);
+        counters_.informative_dropped += static_cast<std::uint64_t>(r.informative_dropped);
+        if constexpr (std::is_same_v<std::decay_t<decltype(m)>, GsaMessage>)
+          counters_.gsa_unknown_trailing += m.unknown_trailing;
+      });
       if (r.error == Error::none) {
         ++counters_.accepted[static_cast<std::size_t>(type)];
         counters_.samples += static_cast<std::uint64_t>(r.count);
@@ -175,120 +290,6 @@ class SampleDecoder {
   const DecodeOptions& options() const { return opt_; }
 
  private:
-  template <class S> static void add(DecodeResult& r, S&& sample) {
-    r.samples[static_cast<std::size_t>(r.count++)] = std::forward<S>(sample);
-  }
-
-  static Error decode_type(SentenceType type, const Sentence& s, double t, DecodeResult& r) {
-    switch (type) {
-      case SentenceType::gga: {
-        GgaMessage m;
-        if (Error e = parse_gga(s, m); e != Error::none) return e;
-        add(r, to_fix(m, t));
-        return Error::none;
-      }
-      case SentenceType::rmc: {
-        RmcMessage m;
-        if (Error e = parse_rmc(s, m); e != Error::none) return e;
-        add(r, to_fix(m, t));
-        if (rmc_valid(m) && m.sog_mps) {
-          GpsVelocity v;
-          v.t = t;
-          v.utc_s = m.utc_s;
-          v.speed_mps = *m.sog_mps;
-          v.course_true_deg = m.cog_deg;
-          v.origin = Origin::rmc;
-          v.quality = faa_mode_quality(m.mode);
-          add(r, v);
-        }
-        return Error::none;
-      }
-      case SentenceType::vtg: {
-        VtgMessage m;
-        if (Error e = parse_vtg(s, m); e != Error::none) return e;
-        if (m.sog_mps && is_measured_mode(m.mode)) {
-          GpsVelocity v;
-          v.t = t;
-          v.speed_mps = *m.sog_mps;
-          v.course_true_deg = m.cog_true_deg;
-          v.origin = Origin::vtg;
-          v.quality = faa_mode_quality(m.mode);
-          add(r, v);
-        }
-        return Error::none;
-      }
-      case SentenceType::gll: {
-        GllMessage m;
-        if (Error e = parse_gll(s, m); e != Error::none) return e;
-        add(r, to_fix(m, t));
-        return Error::none;
-      }
-      case SentenceType::gsa: {
-        GsaMessage m;
-        return parse_gsa(s, m);
-      }
-      case SentenceType::gst: {
-        GstMessage m;
-        if (Error e = parse_gst(s, m); e != Error::none) return e;
-        if (m.std_lat_m && m.std_lon_m) {
-          GpsNoise n;
-          n.t = t;
-          n.std_lat_m = *m.std_lat_m;
-          n.std_lon_m = *m.std_lon_m;
-          n.std_alt_m = m.std_alt_m;
-          add(r, n);
-        }
-        return Error::none;
-      }
-      case SentenceType::hdt: {
-        HdtMessage m;
-        if (Error e = parse_hdt(s, m); e != Error::none) return e;
-        if (m.heading_true_deg) {
-          CompassHeading h;
-          h.t = t;
-          h.heading_deg = *m.heading_true_deg;
-          h.is_true = true;
-          h.origin = Origin::hdt;
-          add(r, h);
-        }
-        return Error::none;
-      }
-      case SentenceType::hdm: {
-        HdmMessage m;
-        if (Error e = parse_hdm(s, m); e != Error::none) return e;
-        if (m.heading_mag_deg) {
-          CompassHeading h;
-          h.t = t;
-          h.heading_deg = *m.heading_mag_deg;
-          h.is_true = false;
-          h.origin = Origin::hdm;
-          add(r, h);
-        }
-        return Error::none;
-      }
-      case SentenceType::hdg: {
-        HdgMessage m;
-        if (Error e = parse_hdg(s, m); e != Error::none) return e;
-        if (auto h = to_heading(m, t)) add(r, *h);
-        return Error::none;
-      }
-      case SentenceType::vnymr: {
-        VnymrMessage m;
-        if (Error e = parse_vnymr(s, m); e != Error::none) return e;
-        add(r, to_imu(m, t));
-        return Error::none;
-      }
-      case SentenceType::vnimu: {
-        VnimuMessage m;
-        if (Error e = parse_vnimu(s, m); e != Error::none) return e;
-        add(r, to_imu(m, t));
-        return Error::none;
-      }
-      case SentenceType::other: break;
-    }
-    return Error::unsupported;
-  }
-
   DecodeOptions opt_;
   DecodeCounters counters_;
 };

@@ -20,7 +20,9 @@ enum class Error : std::uint8_t {
   bad_address,          // talker/type field malformed (e.g. "$GP,", lower case, too short)
   too_many_fields,      // more fields than kMaxFields
   missing_field,        // a field the sentence type requires is absent or empty
-  bad_field,            // a field present but not parseable / out of range
+  bad_field,            // a required field present but not parseable / out of range (fields.hpp)
+  bad_coordinate,       // latitude/longitude not a position on Earth (minutes >= 60, > 90 / 180
+                        // degrees, e.g. "8960.0000,N" sent before a fix) or its N/S/E/W malformed
   unsupported,          // valid framing and checksum, but a type this library does not decode
   count_                // number of values (not an error)
 };
@@ -45,6 +47,7 @@ constexpr const char* to_string(Error e) {
     case Error::too_many_fields: return "too_many_fields";
     case Error::missing_field: return "missing_field";
     case Error::bad_field: return "bad_field";
+    case Error::bad_coordinate: return "bad_coordinate";
     case Error::unsupported: return "unsupported";
     case Error::count_: break;
   }

@@ -1,8 +1,10 @@
 #pragma once
 // Field-level parsing for NMEA 0183: numbers, UTC time, latitude/longitude, E/W signs.
 // Rule for every helper: an empty field gives std::nullopt and Error::none (absent, never
-// zero); a field that is present but malformed gives Error::bad_field and leaves `out` empty,
-// so a value never comes from a field that failed to parse. No locale, no allocation.
+// zero); a field that is present but malformed gives Error::bad_field (a latitude/longitude:
+// Error::bad_coordinate) and leaves `out` empty, so a value never comes from a field that
+// failed to parse. Whether that error rejects the sentence or only drops an informative field
+// is the sentence parser's decision (gps.hpp). No locale, no allocation.
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -118,35 +120,44 @@ inline Error opt_char(std::string_view f, std::string_view allowed, char& out) {
   return Error::none;
 }
 
-/// UTC time of day "hhmmss" or "hhmmss.s...", as seconds of the day.
+/// UTC time of day, exactly "hhmmss" or "hhmmss." followed by one or more digits, as seconds of
+/// the day (hh <= 23, mm <= 59, ss <= 60: 60.x is a leap second). Anything else ("1234.5",
+/// "123456.", "+23456", "12345") is bad_field.
 inline Error opt_utc(std::string_view f, std::optional<double>& out) {
   out.reset();
   if (f.empty()) return Error::none;
-  if (f.size() < 6) return Error::bad_field;
-  int hh, mm;
-  if (!parse_uint(f.substr(0, 2), hh) || !parse_uint(f.substr(2, 2), mm)) return Error::bad_field;
-  double ss;
-  const std::string_view sec = f.substr(4);
-  if (sec[0] == '+' || sec[0] == '-' || !parse_decimal(sec, ss)) return Error::bad_field;
-  if (sec.size() < 2 || sec[1] == '.') return Error::bad_field;  // exactly two second digits
-  if (hh > 23 || mm > 59 || !(ss < 61.0)) return Error::bad_field;  // 60.x: leap second
-  out = hh * 3600.0 + mm * 60.0 + ss;
+  if (f.size() < 6 || f.size() == 7) return Error::bad_field;  // "hhmmss" or "hhmmss.d..."
+  int hh, mm, ss;
+  if (!parse_uint(f.substr(0, 2), hh) || !parse_uint(f.substr(2, 2), mm) || !parse_uint(f.substr(4, 2), ss))
+    return Error::bad_field;
+  double frac = 0.0;
+  if (f.size() > 6) {
+    if (f[6] != '.') return Error::bad_field;
+    const std::string_view digits = f.substr(7);
+    for (char c : digits)
+      if (c < '0' || c > '9') return Error::bad_field;
+    if (!parse_decimal(f.substr(6), frac)) return Error::bad_field;  // ".ddd"
+  }
+  if (hh > 23 || mm > 59 || ss > 60) return Error::bad_field;
+  out = hh * 3600.0 + mm * 60.0 + ss + frac;
   return Error::none;
 }
 
 /// Latitude "ddmm.mmmm" + N/S (is_lat) or longitude "dddmm.mmmm" + E/W, as signed decimal
-/// degrees (North / East positive). Both empty: absent. Value without a valid hemisphere
-/// letter, minutes >= 60 or degrees out of range: bad_field. A hemisphere letter with an
-/// empty value is tolerated as absent (some receivers keep the letter on a no-fix sentence).
+/// degrees (North / East positive). Both empty: absent. Any defect of the pair is
+/// Error::bad_coordinate, never a value: a value without a valid hemisphere letter, a sign,
+/// text that is not a number, minutes >= 60 ("8960.0000,N", which some receivers send before a
+/// fix: rejected, not normalised to 90 N) or more than 90 / 180 degrees. A hemisphere letter
+/// with an empty value is absent (some receivers keep the letter on a no-fix sentence).
 inline Error opt_lat_lon(std::string_view value, std::string_view hemi, bool is_lat,
                          std::optional<double>& out) {
   out.reset();
   if (value.empty()) {
     if (hemi.empty() || hemi == (is_lat ? "N" : "E") || hemi == (is_lat ? "S" : "W"))
       return Error::none;
-    return Error::bad_field;
+    return Error::bad_coordinate;
   }
-  if (hemi.size() != 1) return Error::bad_field;
+  if (hemi.size() != 1) return Error::bad_coordinate;
   const char h = hemi[0];
   double sign;
   if (is_lat ? h == 'N' : h == 'E') {
@@ -154,21 +165,21 @@ inline Error opt_lat_lon(std::string_view value, std::string_view hemi, bool is_
   } else if (is_lat ? h == 'S' : h == 'W') {
     sign = -1.0;
   } else {
-    return Error::bad_field;
+    return Error::bad_coordinate;
   }
-  if (value[0] == '+' || value[0] == '-') return Error::bad_field;
+  if (value[0] == '+' || value[0] == '-') return Error::bad_coordinate;
   const std::size_t dot = value.find('.');
   const std::size_t int_len = (dot == std::string_view::npos) ? value.size() : dot;
   const std::size_t deg_len = is_lat ? 2 : 3;
   // Degrees are the digits before the last two integer digits (leading zeros may be dropped).
-  if (int_len < 3 || int_len > deg_len + 2) return Error::bad_field;
+  if (int_len < 3 || int_len > deg_len + 2) return Error::bad_coordinate;
   double v;
-  if (!parse_decimal(value, v)) return Error::bad_field;
+  if (!parse_decimal(value, v)) return Error::bad_coordinate;
   const double deg = std::floor(v / 100.0);
   const double min = v - deg * 100.0;  // exact: both operands are close in magnitude or small
-  if (!(min < 60.0) || deg > (is_lat ? 90.0 : 180.0)) return Error::bad_field;
+  if (!(min < 60.0) || deg > (is_lat ? 90.0 : 180.0)) return Error::bad_coordinate;
   const double d = deg + min / 60.0;
-  if (d > (is_lat ? 90.0 : 180.0)) return Error::bad_field;
+  if (d > (is_lat ? 90.0 : 180.0)) return Error::bad_coordinate;
   out = sign * d;
   return Error::none;
 }

@@ -1,9 +1,13 @@
 #pragma once
-// Sentence type recognition and one entry point that parses any supported sentence into a
-// typed message (used by nmea_dump and tests; SampleDecoder dispatches the same way).
+// Sentence type recognition and THE dispatch over sentence types: parse_typed() parses a
+// validated sentence into its typed message on the stack and hands it to a callback, once per
+// sentence. parse_message() (the Message variant, for nmea_dump and tests) and SampleDecoder
+// (message -> samples by overload, decoder.hpp) are both built on it; no other switch over
+// sentence types exists.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 
 #include <usv_fusion/nmea/compass.hpp>
@@ -58,16 +62,16 @@ using Message = std::variant<std::monostate, GgaMessage, RmcMessage, VtgMessage,
                              GsaMessage, GstMessage, HdtMessage, HdmMessage, HdgMessage,
                              VnymrMessage, VnimuMessage>;
 
-/// Parse a validated sentence into its typed message; Error::unsupported for other types
-/// (the message is then std::monostate).
-inline Error parse_message(const Sentence& s, Message& out) {
-  auto run = [&out, &s](auto msg, auto parser) {
-    Error e = parser(s, msg);
-    if (e == Error::none) out = msg;
-    else out = std::monostate{};
+/// Parse a validated sentence of type `type` (sentence_type(s)) into its typed message and, when
+/// it parsed, call on_message(const XxxMessage&). Returns the parser's error (on_message not
+/// called) or Error::unsupported for SentenceType::other. No allocation.
+template <class F> Error parse_typed(SentenceType type, const Sentence& s, F&& on_message) {
+  auto run = [&s, &on_message](auto msg, auto parser) {
+    const Error e = parser(s, msg);
+    if (e == Error::none) on_message(static_cast<const decltype(msg)&>(msg));
     return e;
   };
-  switch (sentence_type(s)) {
+  switch (type) {
     case SentenceType::gga: return run(GgaMessage{}, parse_gga);
     case SentenceType::rmc: return run(RmcMessage{}, parse_rmc);
     case SentenceType::vtg: return run(VtgMessage{}, parse_vtg);
@@ -81,8 +85,24 @@ inline Error parse_message(const Sentence& s, Message& out) {
     case SentenceType::vnimu: return run(VnimuMessage{}, parse_vnimu);
     case SentenceType::other: break;
   }
-  out = std::monostate{};
   return Error::unsupported;
+}
+
+/// Parse a validated sentence into its typed message; Error::unsupported for other types
+/// (the message is then std::monostate, as after any error).
+inline Error parse_message(const Sentence& s, Message& out) {
+  out = std::monostate{};
+  return parse_typed(sentence_type(s), s, [&out](const auto& m) { out = m; });
+}
+
+/// Informative fields a message dropped (gps.hpp); 0 for types without informative fields.
+template <class M> constexpr int informative_dropped(const M& m) {
+  (void)m;
+  if constexpr (std::is_same_v<M, GgaMessage> || std::is_same_v<M, RmcMessage> || std::is_same_v<M, VtgMessage> ||
+                std::is_same_v<M, GllMessage> || std::is_same_v<M, GsaMessage>)
+    return m.informative_dropped;
+  else
+    return 0;
 }
 
 }  // namespace usv_fusion::nmea

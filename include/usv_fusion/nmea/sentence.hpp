@@ -64,6 +64,25 @@ constexpr std::array<std::uint8_t, 256> make_sentence_classes() {
 }
 inline constexpr std::array<std::uint8_t, 256> kSentenceClass = make_sentence_classes();
 constexpr bool is_upper_alnum(char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); }
+/// The address (talker + type, or 'P' + manufacturer code) of a sentence starting with out.start.
+inline Error parse_address(std::string_view address, Sentence& out) {
+  for (char c : address)
+    if (!is_upper_alnum(c)) return Error::bad_address;
+  if (out.start == '$' && !address.empty() && address[0] == 'P') {
+    if (address.size() < 2) return Error::bad_address;
+    out.proprietary = true;
+    out.talker = address.substr(0, 1);
+    out.type = address.substr(1);
+    return Error::none;
+  }
+  out.proprietary = false;
+  // Two-letter talker, then a type of at least three characters.
+  if (address.size() < 5 || address[0] < 'A' || address[0] > 'Z' || address[1] < 'A' || address[1] > 'Z')
+    return Error::bad_address;
+  out.talker = address.substr(0, 2);
+  out.type = address.substr(2);
+  return Error::none;
+}
 }  // namespace detail
 
 /// Remove a trailing line ending (any mix of CR and LF).
@@ -120,25 +139,23 @@ inline Error parse_sentence(std::string_view line, Sentence& out, bool lenient_c
   // Address: up to the first ',' (or the '*').
   const std::string_view body(s.data() + 1, static_cast<std::size_t>(star - (s.data() + 1)));
   const std::size_t comma = body.find(',');
-  const std::string_view address = body.substr(0, comma);
   out.data = (comma == std::string_view::npos) ? std::string_view{} : body.substr(comma + 1);
-  for (char c : address)
-    if (!detail::is_upper_alnum(c)) return Error::bad_address;
-  if (out.start == '$' && !address.empty() && address[0] == 'P') {
-    if (address.size() < 2) return Error::bad_address;
-    out.proprietary = true;
-    out.talker = address.substr(0, 1);
-    out.type = address.substr(1);
-    return Error::none;
-  }
-  out.proprietary = false;
-  // Two-letter talker, then a type of at least three characters.
-  if (address.size() < 5 || address[0] < 'A' || address[0] > 'Z' || address[1] < 'A' ||
-      address[1] > 'Z')
-    return Error::bad_address;
-  out.talker = address.substr(0, 2);
-  out.type = address.substr(2);
-  return Error::none;
+  return detail::parse_address(body.substr(0, comma), out);
+}
+
+/// Start, talker and type of a line whether or not it passes parse_sentence (nmea_dump shows
+/// them beside a checksum or field error). True when the line starts with '$' or '!' (or "$$")
+/// and its address, up to the first ',' or '*', is well-formed; out.data and out.text are left
+/// empty.
+inline bool peek_address(std::string_view line, Sentence& out) {
+  std::string_view s = strip_line_ending(line);
+  while (s.size() >= 2 && s[0] == '$' && s[1] == '$') s.remove_prefix(1);
+  out = Sentence{};
+  if (s.size() < 2 || (s[0] != '$' && s[0] != '!')) return false;
+  out.start = s[0];
+  s.remove_prefix(1);
+  const std::size_t end = s.find_first_of(",*");
+  return detail::parse_address(s.substr(0, end), out) == Error::none;
 }
 
 /// Split the data part at ','. More than kMaxFields fields: Error::too_many_fields.
