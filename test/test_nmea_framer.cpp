@@ -12,8 +12,7 @@ namespace {
 std::vector<std::string> frame(LineFramer& f, const std::vector<std::string>& chunks, bool finish = true) {
   std::vector<std::string> out;
   for (const auto& c : chunks) f.feed(c, [&](std::string_view s) { out.emplace_back(s); });
-  std::string_view s;
-  if (finish && f.finish(s)) out.emplace_back(s);
+  if (finish) f.finish_each([&](std::string_view s) { out.emplace_back(s); });
   return out;
 }
 std::vector<std::string> frame(const std::string& text) {
@@ -168,4 +167,35 @@ TEST(Framer, RandomGarbageNeverCrashesAndIsBounded) {
   EXPECT_GT(n, 0u);
   EXPECT_LE(maxlen, LineFramer::kMaxSentence);
   EXPECT_GT(f.counters().non_printable + f.counters().cut_off, 0u);
+}
+
+TEST(Framer, FinishReturnsSentencesNeverDrainedThenThePartialOne) {
+  // push() without next(): finish() used to drop the three complete sentences
+  const std::string text = kHdt + "\r\n" + kGga + "\n" + kHdt + "\r" + "$GPHDT,1";
+  LineFramer f;
+  f.push(text);
+  std::vector<std::string> out;
+  std::string_view s;
+  while (f.finish(s)) out.emplace_back(s);
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0], kHdt);
+  EXPECT_EQ(out[1], kGga);
+  EXPECT_EQ(out[2], kHdt);
+  EXPECT_EQ(out[3], "$GPHDT,1");
+  EXPECT_EQ(f.counters().sentences, 4u);
+  EXPECT_FALSE(f.finish(s));
+  // partly drained: the rest, in order
+  LineFramer g;
+  g.push(text);
+  ASSERT_TRUE(g.next(s));
+  EXPECT_EQ(s, kHdt);
+  out.clear();
+  g.finish_each([&](std::string_view x) { out.emplace_back(x); });
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0], kGga);
+  EXPECT_EQ(out[2], "$GPHDT,1");
+  // the framer is reusable afterwards
+  out = frame(g, {kHdt + "\n"});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0], kHdt);
 }

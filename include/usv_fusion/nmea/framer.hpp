@@ -127,10 +127,12 @@ class LineFramer {
     while (next(s)) f(s);
   }
 
-  /// End of input: a pending sentence without its line end is returned as complete.
+  /// End of input: returns, one per call, every complete sentence still in the pushed chunk
+  /// (pushed but not drained with next()), then the pending sentence without its line end as
+  /// complete; false when nothing is left. Call it until it returns false:
+  ///     while (framer.finish(s)) use(s);
   bool finish(std::string_view& out) {
-    std::string_view ignored;
-    while (next(ignored)) {}  // (nothing is left after next() returned false; kept for safety)
+    if (next(out)) return true;
     if (state_ != State::in_sentence) {
       state_ = State::idle;
       return false;
@@ -139,6 +141,12 @@ class LineFramer {
     out = std::string_view(buf_.data(), len_);
     ++counters_.sentences;
     return true;
+  }
+
+  /// finish() for every remaining sentence: f(std::string_view) for each.
+  template <class F> void finish_each(F&& f) {
+    std::string_view s;
+    while (finish(s)) f(s);
   }
 
   /// Forget any partial sentence (e.g. after a reconnect).
