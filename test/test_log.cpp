@@ -1,11 +1,15 @@
 // Timestamped sensor log: LogReader / LogWriter.
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <usv_fusion/log.hpp>
+
+#include "input_test_util.hpp"
 
 using namespace usv_fusion;
 
@@ -77,11 +81,11 @@ TEST(LogReader, MalformedLinesAreReturnedWithAnError) {
   EXPECT_EQ(lines[1].error, LogError::no_source);
   EXPECT_EQ(lines[2].error, LogError::no_sentence);
   EXPECT_EQ(lines[3].error, LogError::no_sentence);
-  EXPECT_FALSE(lines[4].t);  // "inf" is not numeric-looking: a raw line (the decoder rejects it)
-  EXPECT_TRUE(lines[4].ok());
+  EXPECT_EQ(lines[4].error, LogError::bad_time);  // "inf": was a raw line, then `framing` (issue 10)
+  EXPECT_FALSE(lines[4].t);
   EXPECT_TRUE(lines[5].ok());
   EXPECT_DOUBLE_EQ(*lines[5].t, -1.5);
-  EXPECT_EQ(c.malformed, 4u);
+  EXPECT_EQ(c.malformed, 5u);
   EXPECT_STREQ(to_string(LogError::bad_time), "bad_time");
 }
 
@@ -149,4 +153,110 @@ TEST(LogWriter, RejectsUnreadableLines) {
   EXPECT_THROW(w.write(1.0, "g ps", "$X*00"), std::invalid_argument);
   EXPECT_THROW(w.write(1.0, "gps", "$X\n$Y"), std::invalid_argument);
   EXPECT_TRUE(out.str().empty());
+}
+
+TEST(LogReader, NonFiniteTimesAreBadTime) {
+  for (const char* t : {"nan", "NaN", "-nan", "+nan", "nan(0x1)", "inf", "INF", "-inf", "+inf", "infinity",
+                        "-Infinity", "1e400", "1e5", "-1e-3", "1" "000000000000000000000000000000000000000000000000"
+                        "0000000000000000000000000000000000000000000000000000000000000000000000000000000000000000"
+                        "0000000000000000000000000000000000000000000000000000000000000000000000000000000000000000"
+                        "00000000000000000000000000000000000000000000000000000000000000000000000000000000000000000",
+                        "1.2.3", "--1", "+-1", "12.5x"}) {
+    LogCounters c;
+    const std::string text = std::string(t) + " gps $GPGGA,,,,,,0,,,,M,,M,,*66\n";
+    auto lines = read_all(text, &c);
+    ASSERT_EQ(lines.size(), 1u) << t;
+    EXPECT_EQ(lines[0].error, LogError::bad_time) << t;
+    EXPECT_FALSE(lines[0].t) << t;
+    EXPECT_EQ(c.malformed, 1u) << t;
+  }
+  // alone on a line (no source, no sentence) a non-finite number is still a bad time
+  for (const char* t : {"nan", "-inf", "1e400"}) EXPECT_EQ(read_all(std::string(t) + "\n")[0].error, LogError::bad_time) << t;
+}
+
+TEST(LogReader, StrayTextIsNotNmeaNotBadTimeOrFraming) {
+  LogCounters c;
+  auto lines = read_all(
+      "garbage\n"
+      ",1.7,-30.40,M,-13.9,M,,*7D\n"            // a capture that starts mid-sentence
+      "1.7,-30.40,M,-13.9,M,,*7D\n"             // ... one that starts with a digit (was bad_time)
+      "GPS started 12:00:01\n"
+      "-- log start --\n"
+      "12:00:01 GPS fix acquired\n"
+      "1.5 gps $HEHDT,4.0,T*2B\n",
+      &c);
+  ASSERT_EQ(lines.size(), 7u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(lines[i].error, LogError::not_nmea) << i;
+    EXPECT_FALSE(lines[i].t) << i;
+  }
+  EXPECT_TRUE(lines[6].ok());
+  EXPECT_EQ(c.malformed, 6u);
+  EXPECT_EQ(c.timestamped, 1u);
+  EXPECT_STREQ(to_string(LogError::not_nmea), "not_nmea");
+}
+
+TEST(LogReader, CrLfAndCrLineEndsInAnyMixture) {
+  std::vector<std::string> s;
+  LogCounters c;
+  auto lines = read_all("1.0 gps $A*00\r2.0 gps $B*00\n3.0 gps $C*00\r\n$D*00\r\r\n# c\r5.0 gps $E*00", &c, &s);
+  ASSERT_EQ(lines.size(), 5u);
+  const char* expect[] = {"$A*00", "$B*00", "$C*00", "$D*00", "$E*00"};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(s[i], expect[i]) << i;
+  EXPECT_EQ(lines[1].line_no, 2u);
+  EXPECT_EQ(lines[2].line_no, 3u);  // CR LF is one line end
+  EXPECT_EQ(lines[3].line_no, 4u);
+  EXPECT_EQ(lines[4].line_no, 7u);  // CR CR LF: a blank line between, then the comment
+  EXPECT_EQ(c.blank, 1u);
+  EXPECT_EQ(c.comments, 1u);
+  // a CR LF split across the stream buffer's refills is still one line end
+  std::string big;
+  for (int i = 0; i < 3000; ++i) big += std::to_string(i) + ".0 gps $HEHDT,4.0,T*2B\r\n";
+  auto many = read_all(big, &c);
+  ASSERT_EQ(many.size(), 3000u);
+  EXPECT_EQ(many.back().line_no, 3000u);
+  EXPECT_EQ(c.blank, 0u);
+}
+
+TEST(LogReader, CrOnlyFileOf2000Lines) {
+  // An old Mac-style logger ends lines with CR only: the reader used to see one too_long line.
+  const std::string path = std::string(USV_FUSION_TEST_DATA_DIR) + "/input/cr_only_2000.log";
+  std::ifstream in(path, std::ios::binary);
+  ASSERT_TRUE(in.good()) << path;
+  LogReader r(in);
+  LogLine l;
+  std::size_t n = 0;
+  double last_t = -1.0;
+  while (r.next(l)) {
+    ASSERT_TRUE(l.ok()) << l.line_no << " " << to_string(l.error);
+    ASSERT_TRUE(l.t);
+    EXPECT_GT(*l.t, last_t);
+    last_t = *l.t;
+    EXPECT_EQ(l.sentence.front(), '$');
+    EXPECT_EQ(l.sentence.find('\r'), std::string_view::npos);
+    ++n;
+  }
+  EXPECT_EQ(n, 1999u);
+  EXPECT_EQ(r.counters().lines, 2000u);
+  EXPECT_EQ(r.counters().comments, 1u);
+  EXPECT_EQ(r.counters().timestamped, 1999u);
+  EXPECT_EQ(r.counters().malformed, 0u);
+  EXPECT_FALSE(r.read_error());
+}
+
+TEST(LogReader, ReadErrorStopsWithAReason) {
+  std::ifstream dir(USV_FUSION_TEST_DATA_DIR, std::ios::binary);  // a directory opens, but cannot be read
+  ASSERT_TRUE(dir.is_open());
+  LogReader r(dir);
+  LogLine l;
+  EXPECT_FALSE(r.next(l));
+  EXPECT_TRUE(r.read_error());
+  EXPECT_EQ(r.read_error().value(), EISDIR) << r.read_error().message();
+  EXPECT_TRUE(dir.bad());
+  // a clean end of input is not an error
+  std::istringstream empty("");
+  LogReader e(empty);
+  EXPECT_FALSE(e.next(l));
+  EXPECT_FALSE(e.read_error());
+  EXPECT_TRUE(empty.eof());
 }

@@ -13,6 +13,9 @@
 #include <usv_fusion/nmea/decoder.hpp>
 #include <usv_fusion/nmea/framer.hpp>
 
+#include "input_test_util.hpp"
+#include "require_input.hpp"
+
 using namespace usv_fusion;
 using namespace usv_fusion::nmea;
 namespace fs = std::filesystem;
@@ -20,13 +23,15 @@ namespace fs = std::filesystem;
 namespace {
 const fs::path kDir = fs::path(USV_FUSION_SOURCE_DIR) / ".." / "shared" / "data" / "nmea";
 
-#define SKIP_WITHOUT_CAPTURES()                                                              \
-  if (!fs::is_directory(kDir))                                                               \
-  GTEST_SKIP() << "real NMEA captures not found at " << kDir.string()                        \
-               << " (expected ../shared/data/nmea beside the project root); skipping"
+// Skips, or fails under USV_FUSION_REQUIRE_ALL=1 (CI), when the captures are absent.
+#define SKIP_WITHOUT_CAPTURES()                                                            \
+  USV_FUSION_REQUIRE_INPUT(fs::is_directory(kDir), "real NMEA captures not found at "      \
+                                                       << kDir.string()                    \
+                                                       << " (expected ../shared/data/nmea beside the project root)")
 
 struct Decoded {
-  std::map<std::size_t, DecodeResult> by_line;  // line number -> result
+  std::map<std::size_t, DecodeResult> by_line;  // line number -> result (lines the reader took)
+  std::map<std::size_t, LogError> log_errors;   // line number -> why the reader refused it
   DecodeCounters counters;
   LogCounters log;
   std::size_t lines_returned = 0;
@@ -41,9 +46,13 @@ Decoded decode_file(const std::string& name, bool lenient = false) {
   LogLine l;
   while (reader.next(l)) {
     ++d.lines_returned;
-    EXPECT_TRUE(l.ok()) << name << ":" << l.line_no;
+    if (!l.ok()) {
+      d.log_errors[l.line_no] = l.error;
+      continue;
+    }
     d.by_line[l.line_no] = dec.decode(l.sentence, static_cast<double>(l.line_no));
   }
+  EXPECT_FALSE(reader.read_error()) << name << ": " << reader.read_error().message();
   d.counters = dec.counters();
   d.log = reader.counters();
   return d;
@@ -78,9 +87,16 @@ TEST(RealCaptures, EveryLineOfEveryFileIsAccountedFor) {
     const std::string name = e.path().filename().string();
     for (bool lenient : {false, true}) {
       const Decoded d = decode_file(name, lenient);
-      // per line: reader lines = comments + blank + returned; each returned line decoded once
+      // per line: reader lines = comments + blank + returned; each returned line is either
+      // refused by the reader (counted, with a reason) or decoded once
       EXPECT_EQ(d.log.lines, d.log.comments + d.log.blank + d.lines_returned) << name;
-      EXPECT_EQ(d.counters.total(), d.lines_returned) << name;
+      EXPECT_EQ(d.log.malformed, d.log_errors.size()) << name;
+      EXPECT_EQ(d.counters.total() + d.log_errors.size(), d.lines_returned) << name;
+      EXPECT_EQ(d.counters.total(), d.by_line.size()) << name;
+      EXPECT_EQ(d.counters.rejected_of(Error::bad_coordinate), 0u) << name;  // no receiver here sends one
+      if (name != "tcp-torture.log") {
+        EXPECT_TRUE(d.log_errors.empty()) << name;
+      }
       if (lenient || name != "hp58534a.log") {  // that receiver sends no checksums at all
         EXPECT_GT(d.counters.accepted_total(), 0u) << name << (lenient ? " lenient" : "");
       }
@@ -106,8 +122,7 @@ TEST(RealCaptures, EveryLineOfEveryFileIsAccountedFor) {
     SampleDecoder dec;
     for (std::size_t i = 0; i < bytes.size(); i += 13)
       framer.feed(std::string_view(bytes).substr(i, 13), [&](std::string_view s) { dec.decode(s, 0.0); });
-    std::string_view last;
-    if (framer.finish(last)) dec.decode(last, 0.0);
+    framer.finish_each([&](std::string_view s) { dec.decode(s, 0.0); });
     EXPECT_EQ(framer.counters().sentences, dec.counters().total()) << name;
     EXPECT_EQ(framer.counters().bytes, bytes.size()) << name;
     if (name != "hp58534a.log") {
@@ -282,8 +297,16 @@ TEST(RealCaptures, SaabAisMix13FieldGgaUnitlessVtg) {
   const auto& h = at(d, 15);  // $HEHDT,4.0,T*2B
   ASSERT_EQ(h.count, 1);
   EXPECT_DOUBLE_EQ(sample<CompassHeading>(h).heading_deg, 4.0);
-  const auto& r = at(d, 13);  // $GPRMC,...,010611,,A*6A : variation E/W field dropped
+  // $GPRMC,130711.00,A,5012.790800,N,00806.879600,W,0.5,3.0,010611,,A*6A : 11 fields, so the
+  // last is the variation's E/W; 'A' is not one: dropped and counted, the fix kept
+  const auto& r = at(d, 13);
+  ASSERT_EQ(r.error, Error::none);
   ASSERT_EQ(r.count, 2);
+  EXPECT_TRUE(sample<GpsFix>(r).position_valid);
+  EXPECT_FALSE(sample<GpsFix>(r).quality);
+  EXPECT_FALSE(sample<GpsFix>(r).mag_variation_deg);
+  EXPECT_EQ(r.informative_dropped, 1);
+  EXPECT_EQ(d.counters.informative_dropped, 12u);  // its 12 RMCs
   EXPECT_DOUBLE_EQ(*sample<GpsVelocity>(r, 1).course_true_deg, 3.0);
 }
 
@@ -305,7 +328,10 @@ TEST(RealCaptures, TeseoDoubledDollar) {
 TEST(RealCaptures, TcpTortureStartsMidSentence) {
   SKIP_WITHOUT_CAPTURES();
   const auto d = decode_file("tcp-torture.log");
-  EXPECT_EQ(at(d, 11).error, Error::framing);    // ,1.7,-30.40,M,-13.9,M,,*7D
+  // ,1.7,-30.40,M,-13.9,M,,*7D : the tail of a sentence, neither NMEA nor a log line
+  ASSERT_EQ(d.log_errors.count(11), 1u);
+  EXPECT_EQ(d.log_errors.at(11), LogError::not_nmea);
+  EXPECT_EQ(d.log_errors.size(), 1u);
   EXPECT_EQ(at(d, 12).error, Error::bad_field);  // '|' delay cookies (they XOR to zero)
   // $GPRMC,193221.00,A,2037.7279,N,08704.0848,W,00.1,201.8,231207,01,W,A*2D
   const auto& r = at(d, 17);

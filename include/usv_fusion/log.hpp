@@ -3,18 +3,20 @@
 //     <t> <source> <sentence>
 // t: receive time, decimal seconds on one monotonic time base; source: a device token (gps,
 // compass, imu, ...); a line whose first non-blank character is '#' is a comment. Raw NMEA
-// captures (lines starting with '$' or '!', or anything whose first token is not a number)
-// are read too, with t and source empty. Line recognition is per line, so a file may mix both.
+// captures (lines starting with '$' or '!') are read too, with t and source empty. Line
+// recognition is per line, so a file may mix both; a line that is neither is LogError::not_nmea.
+// Lines end at LF, CR or CR LF, in any mixture (old loggers write CR only).
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <ios>
 #include <istream>
-#include <limits>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
+#include <streambuf>
 #include <string_view>
 #include <system_error>
 
@@ -28,9 +30,12 @@ inline constexpr std::size_t kMaxLogLineLength = 512;
 enum class LogError : std::uint8_t {
   none = 0,
   too_long,     // line longer than kMaxLogLineLength
-  bad_time,     // first token looks numeric but is not a finite decimal number
+  bad_time,     // the time is not a finite decimal number ("nan", "inf", "1e400", "1.2.3"), or
+                // the line is shaped "<t> <source> $..." with a first token that is not a time
   no_source,    // a time but no source token
   no_sentence,  // a time and a source but no sentence
+  not_nmea,     // neither a sentence ('$' or '!' first) nor a timestamped line: stray text, or
+                // a fragment such as a capture that starts mid-sentence
 };
 
 constexpr const char* to_string(LogError e) {
@@ -40,6 +45,7 @@ constexpr const char* to_string(LogError e) {
     case LogError::bad_time: return "bad_time";
     case LogError::no_source: return "no_source";
     case LogError::no_sentence: return "no_sentence";
+    case LogError::not_nmea: return "not_nmea";
   }
   return "unknown";
 }
@@ -64,15 +70,36 @@ struct LogCounters {
 
 namespace detail {
 constexpr bool is_blank(char c) { return c == ' ' || c == '\t'; }
-constexpr bool looks_numeric(char c) { return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.'; }
+constexpr char lower_ascii(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
+constexpr bool equals_lower(std::string_view s, std::string_view lower) {
+  if (s.size() != lower.size()) return false;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (lower_ascii(s[i]) != lower[i]) return false;
+  return true;
+}
+/// A token written as a number, finite or not: [+-] then digits, '.', exponent characters
+/// only (at least one digit), or inf / infinity / nan / nan(...) in any case.
+constexpr bool number_like(std::string_view tok) {
+  if (!tok.empty() && (tok[0] == '+' || tok[0] == '-')) tok.remove_prefix(1);
+  if (equals_lower(tok, "inf") || equals_lower(tok, "infinity") || equals_lower(tok, "nan") ||
+      (tok.size() >= 4 && equals_lower(tok.substr(0, 4), "nan(") && tok.back() == ')'))
+    return true;
+  bool digit = false;
+  for (char c : tok) {
+    if (c >= '0' && c <= '9') digit = true;
+    else if (c != '.' && c != 'e' && c != 'E' && c != '+' && c != '-') return false;
+  }
+  return digit;
+}
 }  // namespace detail
 
 class LogReader {
  public:
   explicit LogReader(std::istream& in) : in_(in) {}
 
-  /// Next non-comment, non-blank line. false at the end of input. A malformed line still
-  /// returns true, with out.error set (and counted).
+  /// Next non-comment, non-blank line. false at the end of input or on a read error
+  /// (read_error() then says why). A malformed line still returns true, with out.error set
+  /// (and counted).
   bool next(LogLine& out) {
     for (;;) {
       bool too_long = false;
@@ -82,12 +109,6 @@ class LogReader {
       out = LogLine{};
       out.line_no = line_no_;
       if (too_long) {
-        ++counters_.malformed;
-        out.error = LogError::too_long;
-        return true;
-      }
-      while (!line.empty() && (line.back() == '\r' || line.back() == '\n')) line.remove_suffix(1);
-      if (line.size() > kMaxLogLineLength) {
         ++counters_.malformed;
         out.error = LogError::too_long;
         return true;
@@ -113,63 +134,114 @@ class LogReader {
 
   const LogCounters& counters() const { return counters_; }
 
+  /// The reason reading stopped early (e.g. "Is a directory"), empty after a clean end of input.
+  const std::error_code& read_error() const { return read_error_; }
+
  private:
-  /// One line into buf_ (without '\n'); a longer one is consumed to its end and flagged.
+  /// One line into buf_, without its line end (LF, CR or CR LF). A line longer than
+  /// kMaxLogLineLength is consumed to its end and flagged. false at the end of input.
+  /// Reads the stream buffer byte by byte (no sentry, so a live pipe is read as it arrives).
   bool read_line(std::string_view& line, bool& too_long) {
-    if (!in_.good()) return false;
-    in_.getline(buf_.data(), static_cast<std::streamsize>(buf_.size()));
-    const auto n = static_cast<std::size_t>(in_.gcount());
-    if (in_.bad()) return false;
-    if (in_.fail()) {
-      if (n == 0) return false;  // end of input
-      in_.clear();               // buffer full before the line's end
-      in_.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-      too_long = true;
-      ++line_no_;
-      return true;
+    if (done_) return false;
+    std::streambuf* sb = in_.rdbuf();
+    std::size_t n = 0;
+    bool any = false;
+    int c = std::char_traits<char>::eof();
+    try {
+      if (!sb) throw std::ios_base::failure("no stream buffer");
+      for (;;) {
+        c = sb->sbumpc();
+        if (c == std::char_traits<char>::eof()) break;
+        if (c == '\n' && after_cr_) {  // the LF of a CR LF
+          after_cr_ = false;
+          continue;
+        }
+        after_cr_ = false;
+        any = true;
+        if (c == '\n') break;
+        if (c == '\r') {
+          after_cr_ = true;
+          break;
+        }
+        if (n < kMaxLogLineLength) buf_[n++] = static_cast<char>(c);
+        else too_long = true;
+      }
+    } catch (const std::ios_base::failure& e) {
+      read_error_ = e.code();
+      if (!read_error_) read_error_ = std::make_error_code(std::io_errc::stream);
+      set_state(std::ios_base::badbit);
+      done_ = true;
+      return false;
+    }
+    if (c == std::char_traits<char>::eof()) {
+      done_ = true;
+      set_state(std::ios_base::eofbit);
+      if (!any) return false;
     }
     ++line_no_;
-    // gcount counts the extracted '\n' (not stored) unless the line ended at end of input.
-    const std::size_t len = in_.eof() ? n : n - 1;
-    line = std::string_view(buf_.data(), len);
+    line = std::string_view(buf_.data(), n);
     return true;
   }
 
+  void set_state(std::ios_base::iostate bits) {
+    try {
+      in_.setstate(bits);
+    } catch (...) {  // the stream's exception mask: the state is set, the reader reports itself
+    }
+  }
+
   static void parse(std::string_view line, LogLine& out) {
-    if (line[0] == '$' || line[0] == '!' || !detail::looks_numeric(line[0])) {
-      out.sentence = line;  // raw NMEA (or junk the decoder will reject as framing)
+    if (line[0] == '$' || line[0] == '!') {
+      out.sentence = line;  // raw NMEA
       return;
     }
     std::size_t i = 0;
     while (i < line.size() && !detail::is_blank(line[i])) ++i;
     const std::string_view tok = line.substr(0, i);
+    while (i < line.size() && detail::is_blank(line[i])) ++i;
+    std::size_t j = i;
+    while (j < line.size() && !detail::is_blank(line[j])) ++j;
+    const std::string_view source = line.substr(i, j - i);
+    while (j < line.size() && detail::is_blank(line[j])) ++j;
+    std::string_view sentence = line.substr(j);
+    while (!sentence.empty() && detail::is_blank(sentence.back())) sentence.remove_suffix(1);
+
+    // The time: [+-]digits[.digits], finite (from_chars alone would also take "inf", "nan", "1e5").
+    bool plain = true;
+    for (std::size_t k = 0; k < tok.size(); ++k) {
+      const char c = tok[k];
+      if (!((c >= '0' && c <= '9') || c == '.' || (k == 0 && (c == '+' || c == '-')))) plain = false;
+    }
     double t = 0.0;
-    const char* b = tok.data();
-    if (*b == '+') ++b;
-    auto r = std::from_chars(b, tok.data() + tok.size(), t, std::chars_format::fixed);
-    if (r.ec != std::errc() || r.ptr != tok.data() + tok.size() || !std::isfinite(t)) {
-      out.error = LogError::bad_time;
+    bool is_time = false;
+    if (plain) {
+      const char* const b = tok.data() + (tok[0] == '+' ? 1 : 0);
+      const char* const e = tok.data() + tok.size();
+      const auto r = std::from_chars(b, e, t, std::chars_format::fixed);
+      is_time = r.ec == std::errc() && r.ptr == e && std::isfinite(t);
+    }
+    if (!is_time) {
+      const bool shaped = !source.empty() && !sentence.empty() && (sentence[0] == '$' || sentence[0] == '!');
+      out.error = (detail::number_like(tok) || shaped) ? LogError::bad_time : LogError::not_nmea;
       out.sentence = line;
       return;
     }
     out.t = t;
-    while (i < line.size() && detail::is_blank(line[i])) ++i;
-    std::size_t j = i;
-    while (j < line.size() && !detail::is_blank(line[j])) ++j;
-    out.source = line.substr(i, j - i);
+    out.source = source;
     if (out.source.empty()) {
       out.error = LogError::no_source;
       return;
     }
-    while (j < line.size() && detail::is_blank(line[j])) ++j;
-    out.sentence = line.substr(j);
-    while (!out.sentence.empty() && detail::is_blank(out.sentence.back())) out.sentence.remove_suffix(1);
+    out.sentence = sentence;
     if (out.sentence.empty()) out.error = LogError::no_sentence;
   }
 
   std::istream& in_;
-  std::array<char, kMaxLogLineLength + 2> buf_{};  // + '\r' and the terminating '\0'
+  std::array<char, kMaxLogLineLength> buf_{};
   std::size_t line_no_ = 0;
+  bool after_cr_ = false;  // the last line ended at a CR: skip one LF that follows
+  bool done_ = false;
+  std::error_code read_error_;
   LogCounters counters_;
 };
 
