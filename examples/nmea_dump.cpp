@@ -1,9 +1,20 @@
 // nmea_dump [--lenient] [FILE]
 // Reads raw NMEA or a timestamped sensor log ("<t> <source> <sentence>", recognised per line)
-// from FILE or standard input and prints one JSON object per non-empty, non-comment line:
-//   line, ok, error (when not ok), talker + type (when recognised), t + source (timestamped
-//   lines), and the decoded fields of GGA RMC VTG GLL GSA GST HDT HDM HDG VNYMR VNIMU
-//   (absent values are null). Exit status 0 when the input was read to its end.
+// from FILE (or standard input when FILE is absent or "-") and prints one JSON object per
+// non-empty, non-comment line:
+//   line, ok, error (when not ok), t + source (timestamped lines), talker + type (whenever the
+//   address can be read, also beside a checksum or field error), and the decoded fields of GGA
+//   RMC VTG GLL GSA GST HDT HDM HDG VNYMR VNIMU (absent values are null; informative_dropped and
+//   unknown_trailing when non-zero). Errors are the tokens of nmea::to_string(Error) and
+//   to_string(LogError): e.g. not_nmea for a line that is neither a sentence nor a log line.
+// Exit status:
+//   0  the input was read to its end and all output was written;
+//   1  I/O error: FILE cannot be opened or read, or standard output cannot be written or
+//      closed (the path and the reason are printed on standard error);
+//   2  usage error (unknown option, more than one FILE).
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +23,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 #include <usv_fusion/log.hpp>
 #include <usv_fusion/nmea/messages.hpp>
@@ -23,8 +35,9 @@ namespace {
 
 class Json {
  public:
-  void begin() { s_.assign("{"); first_ = true; }
-  std::string& end() { s_ += "}\n"; return s_; }
+  void begin() { s_ += '{'; first_ = true; }
+  void end() { s_ += "}\n"; }
+  std::string& text() { return s_; }
   void key(std::string_view k) {
     if (!first_) s_ += ',';
     first_ = false;
@@ -52,6 +65,7 @@ class Json {
   void kv(std::string_view k, const std::optional<double>& v) { key(k); if (v) num(*v); else s_ += "null"; }
   void kv(std::string_view k, const std::optional<int>& v) { key(k); if (v) s_ += std::to_string(*v); else s_ += "null"; }
   void kv_char(std::string_view k, char c) { key(k); if (c) str(std::string_view(&c, 1)); else s_ += "null"; }
+  void kv_count(std::string_view k, int n) { if (n) { key(k); s_ += std::to_string(n); } }
   void kv(std::string_view k, const Eigen::Vector3d& v) {
     key(k);
     s_ += '[';
@@ -71,20 +85,29 @@ struct Fill {
     j.kv("utc_s", m.utc_s); j.kv("lat", m.lat_deg); j.kv("lon", m.lon_deg);
     j.kv("fix_quality", m.fix_quality); j.kv("num_sats", m.num_sats); j.kv("hdop", m.hdop);
     j.kv("alt_m", m.alt_m);
+    j.kv_count("informative_dropped", m.informative_dropped);
   }
   void operator()(const RmcMessage& m) const {
     j.kv("utc_s", m.utc_s); j.kv_char("status", m.status); j.kv("lat", m.lat_deg);
     j.kv("lon", m.lon_deg); j.kv("sog_mps", m.sog_mps); j.kv("cog_deg", m.cog_deg);
     j.kv("mag_var_deg", m.mag_var_deg); j.kv_char("mode", m.mode); j.kv_char("nav_status", m.nav_status);
+    j.kv_count("informative_dropped", m.informative_dropped);
   }
   void operator()(const VtgMessage& m) const {
     j.kv("cog_true_deg", m.cog_true_deg); j.kv("cog_mag_deg", m.cog_mag_deg); j.kv("sog_mps", m.sog_mps);
+    j.kv_char("mode", m.mode);
+    j.kv_count("informative_dropped", m.informative_dropped);
   }
   void operator()(const GllMessage& m) const {
     j.kv("lat", m.lat_deg); j.kv("lon", m.lon_deg); j.kv("utc_s", m.utc_s); j.kv_char("status", m.status);
+    j.kv_char("mode", m.mode);
+    j.kv_count("informative_dropped", m.informative_dropped);
   }
   void operator()(const GsaMessage& m) const {
     j.kv("fix_type", m.fix_type); j.kv("pdop", m.pdop); j.kv("hdop", m.hdop); j.kv("vdop", m.vdop);
+    j.kv("system_id", m.system_id);
+    j.kv_count("unknown_trailing", m.unknown_trailing);
+    j.kv_count("informative_dropped", m.informative_dropped);
   }
   void operator()(const GstMessage& m) const {
     j.kv("std_lat_m", m.std_lat_m); j.kv("std_lon_m", m.std_lon_m); j.kv("std_alt_m", m.std_alt_m);
@@ -106,9 +129,45 @@ struct Fill {
   }
 };
 
+constexpr int kExitOk = 0, kExitIo = 1, kExitUsage = 2;
+
+const char kUsage[] = "usage: nmea_dump [--lenient] [FILE]\n";
+
 int usage() {
-  std::fprintf(stderr, "usage: nmea_dump [--lenient] [FILE]\n");
-  return 2;
+  std::fputs(kUsage, stderr);
+  return kExitUsage;
+}
+
+/// Standard output through write(2): every write is checked, and the errno of a failure kept.
+class Output {
+ public:
+  /// Writes all of `s`; false (and error() set) when the descriptor refuses it.
+  bool write(std::string_view s) {
+    while (!s.empty() && !err_) {
+      const ssize_t n = ::write(STDOUT_FILENO, s.data(), s.size());
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        err_ = std::error_code(errno, std::generic_category());
+      } else {
+        s.remove_prefix(static_cast<std::size_t>(n));
+      }
+    }
+    return !err_;
+  }
+  /// Closes standard output (a full disk or a network file system reports here too).
+  bool close() {
+    if (!err_ && ::close(STDOUT_FILENO) != 0 && errno != EINTR) err_ = std::error_code(errno, std::generic_category());
+    return !err_;
+  }
+  const std::error_code& error() const { return err_; }
+
+ private:
+  std::error_code err_;
+};
+
+int write_error(const Output& out) {
+  std::fprintf(stderr, "nmea_dump: error writing standard output: %s\n", out.error().message().c_str());
+  return kExitIo;
 }
 
 }  // namespace
@@ -117,27 +176,39 @@ int main(int argc, char** argv) {
   bool lenient = false;
   const char* path = nullptr;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--lenient") == 0) lenient = true;
-    else if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) return usage(), 0;
-    else if (argv[i][0] == '-' && argv[i][1] != '\0') return usage();
-    else if (!path) path = argv[i];
-    else return usage();
-  }
-  std::ifstream file;
-  if (path && std::strcmp(path, "-") != 0) {
-    file.open(path, std::ios::binary);
-    if (!file) {
-      std::fprintf(stderr, "nmea_dump: cannot open %s\n", path);
-      return 1;
+    if (std::strcmp(argv[i], "--lenient") == 0) {
+      lenient = true;
+    } else if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
+      Output out;
+      return out.write(kUsage) && out.close() ? kExitOk : write_error(out);
+    } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+      return usage();
+    } else if (!path) {
+      path = argv[i];
+    } else {
+      return usage();
     }
   }
-  std::istream& in = file.is_open() ? static_cast<std::istream&>(file) : std::cin;
+  if (path && std::strcmp(path, "-") == 0) path = nullptr;
+  const std::string name = path ? path : "standard input";
+  std::ifstream file;
+  if (path) {
+    errno = 0;
+    file.open(path, std::ios::binary);
+    if (!file) {
+      std::fprintf(stderr, "nmea_dump: cannot open %s: %s\n", path, std::strerror(errno ? errno : ENOENT));
+      return kExitIo;
+    }
+  }
   std::ios::sync_with_stdio(false);
+  std::istream& in = file.is_open() ? static_cast<std::istream&>(file) : std::cin;
 
   LogReader reader(in);
   LogLine line;
   Json j;
   Message msg;
+  Output out;
+  constexpr std::size_t kFlushBytes = 1 << 16;
   while (reader.next(line)) {
     j.begin();
     j.key("line");
@@ -146,25 +217,40 @@ int main(int argc, char** argv) {
       j.kv("t", *line.t);
       j.kv("source", line.source);
     }
-    Error err = Error::none;
     Sentence s;
     if (line.error != LogError::none) {
       j.kv("ok", false);
       j.kv("error", std::string_view(to_string(line.error)));
-    } else if ((err = parse_sentence(line.sentence, s, lenient)) != Error::none) {
+    } else if (const Error err = parse_sentence(line.sentence, s, lenient); err != Error::none) {
       j.kv("ok", false);
       j.kv("error", std::string_view(to_string(err)));
+      if (peek_address(line.sentence, s)) {
+        j.kv("talker", s.talker);
+        j.kv("type", s.type);
+      }
     } else {
-      err = parse_message(s, msg);
-      j.kv("ok", err == Error::none);
-      if (err != Error::none) j.kv("error", std::string_view(to_string(err)));
+      const Error perr = parse_message(s, msg);
+      j.kv("ok", perr == Error::none);
+      if (perr != Error::none) j.kv("error", std::string_view(to_string(perr)));
       j.kv("talker", s.talker);
       j.kv("type", s.type);
-      if (err == Error::none) std::visit(Fill{j}, msg);
+      if (perr == Error::none) std::visit(Fill{j}, msg);
     }
-    const std::string& out = j.end();
-    std::cout.write(out.data(), static_cast<std::streamsize>(out.size()));
+    j.end();
+    // Flush when the buffer is large or no more input is waiting (a live pipe shows each line).
+    if (j.text().size() >= kFlushBytes || in.rdbuf()->in_avail() <= 0) {
+      if (!out.write(j.text())) return write_error(out);
+      j.text().clear();
+    }
   }
-  std::cout.flush();
-  return in.bad() ? 1 : 0;
+  if (!out.write(j.text()) || !out.close()) return write_error(out);
+  if (reader.read_error()) {
+    std::fprintf(stderr, "nmea_dump: cannot read %s: %s\n", name.c_str(), reader.read_error().message().c_str());
+    return kExitIo;
+  }
+  if (in.bad()) {
+    std::fprintf(stderr, "nmea_dump: cannot read %s\n", name.c_str());
+    return kExitIo;
+  }
+  return kExitOk;
 }
