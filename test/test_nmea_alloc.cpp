@@ -59,6 +59,11 @@ std::string mixed_stream() {
       "$GPGGA,030130$GPGLL,2638.1728,N,08011.3893,W,030131.000,A,A*41",
       ",1.7,-30.40,M,-13.9,M,,*7D",
       "$GPGGA,|19322|1.00,|2037.|72792,N,08704.08478,W,1,04,1.7,-30.40,M,-13.9,M,,*7D",
+      // issue 7/8/10 paths: extra GSA value, dropped informative field, bad coordinate, mode E
+      "$GPGSA,A,3,25,32,,,,,,,,,,,5.1,1.3,4.9,3.3*3D",
+      "$GPRMC,212607.891,V,,,,,,,181207,0,N*5C",
+      "$GPGGA,000012.00,8960.0000,N,00000.0000,E,0,00,99.9,,M,,M,,*60",
+      "$GPRMC,093802,A,5213.1439,N,02100.6511,E,001.0,226.0,160305,004.2,E,E*15",
   };
   std::string s;
   for (const char* l : lines) (s += l) += "\r\n";
@@ -91,6 +96,33 @@ TEST(NoAllocation, FramerAndDecoder) {
   EXPECT_GT(samples, 0);
   EXPECT_GT(dec.counters().rejected_total(), 0u);
   EXPECT_GT(dec.counters().accepted_of(SentenceType::vnymr), 0u);
+  EXPECT_GT(dec.counters().gsa_unknown_trailing, 0u);
+  EXPECT_GT(dec.counters().informative_dropped, 0u);
+  EXPECT_GT(dec.counters().rejected_of(Error::bad_coordinate), 0u);
+}
+
+TEST(NoAllocation, FinishAndCrOnlyLogLines) {
+  const std::string bytes = mixed_stream();
+  LineFramer framer;
+  SampleDecoder dec;
+  std::string cr;
+  for (int i = 0; i < 2000; ++i) cr += std::to_string(i) + ".5 gps $HEHDT,4.0,T*2B\r";
+  std::istringstream in(cr);
+  LogReader reader(in);
+  LogLine line;
+  ASSERT_TRUE(reader.next(line));
+  const long before = g_allocs.load();
+  framer.push(bytes);  // never drained with next(): finish() returns all of it
+  std::size_t n = 0;
+  framer.finish_each([&](std::string_view s) {
+    dec.decode(s, 0.0);
+    ++n;
+  });
+  std::size_t lines = 1;
+  while (reader.next(line)) lines += line.ok() ? 1 : 0;
+  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_GT(n, 20u);
+  EXPECT_EQ(lines, 2000u);
 }
 
 TEST(NoAllocation, ParseMessage) {
