@@ -218,6 +218,58 @@ TEST(LogReader, CrLfAndCrLineEndsInAnyMixture) {
   EXPECT_EQ(c.blank, 0u);
 }
 
+namespace {
+/// A stream buffer that hands out one byte per underflow, as a slow serial line would.
+class TrickleBuf : public std::streambuf {
+ public:
+  explicit TrickleBuf(std::string s) : s_(std::move(s)) {}
+
+ protected:
+  int_type underflow() override {
+    if (i_ >= s_.size()) return traits_type::eof();
+    c_ = s_[i_++];
+    setg(&c_, &c_, &c_ + 1);
+    return traits_type::to_int_type(c_);
+  }
+
+ private:
+  std::string s_;
+  std::size_t i_ = 0;
+  char c_ = 0;
+};
+}  // namespace
+
+TEST(LogReader, CrLfSplitAtTheReadersBlockBoundaryAndByteByByte) {
+  // The reader takes the stream in 4096-byte blocks: put a CR at byte 4095 and its LF at 4096.
+  const std::string line2 = "2.0 gps $B*00";
+  std::string text = "1.0 gps $" + std::string(500, 'A') + "\r\n";
+  while (4095 - line2.size() - text.size() > 200) text += "#" + std::string(98, 'c') + "\n";  // comments
+  text += "#" + std::string(4095 - line2.size() - text.size() - 2, 'c') + "\n";
+  text += line2 + "\r\n3.0 gps $C*00\r\n";
+  ASSERT_EQ(text[4095], '\r');
+  ASSERT_EQ(text[4096], '\n');
+  for (bool trickle : {false, true}) {
+    TrickleBuf tb(text);
+    std::istringstream ss(text);
+    std::istream tin(&tb);
+    std::istream& in = trickle ? tin : static_cast<std::istream&>(ss);
+    LogReader r(in);
+    LogLine l;
+    std::vector<std::string> got;
+    std::vector<std::size_t> nos;
+    while (r.next(l)) {
+      EXPECT_TRUE(l.ok()) << l.line_no;
+      got.emplace_back(l.sentence);
+      nos.push_back(l.line_no);
+    }
+    ASSERT_EQ(got.size(), 3u) << trickle;
+    EXPECT_EQ(got[1], "$B*00") << trickle;
+    EXPECT_EQ(got[2], "$C*00") << trickle;
+    EXPECT_EQ(r.counters().blank, 0u) << trickle;  // the split CR LF is one line end
+    EXPECT_EQ(nos[2], nos[1] + 1) << trickle;
+  }
+}
+
 TEST(LogReader, CrOnlyFileOf2000Lines) {
   // An old Mac-style logger ends lines with CR only: the reader used to see one too_long line.
   const std::string path = std::string(USV_FUSION_TEST_DATA_DIR) + "/input/cr_only_2000.log";
@@ -259,4 +311,16 @@ TEST(LogReader, ReadErrorStopsWithAReason) {
   EXPECT_FALSE(e.next(l));
   EXPECT_FALSE(e.read_error());
   EXPECT_TRUE(empty.eof());
+}
+
+TEST(LogReader, EveryLogErrorHasAName) {
+  const LogError all[] = {LogError::none, LogError::too_long, LogError::bad_time, LogError::no_source,
+                          LogError::no_sentence, LogError::not_nmea};
+  std::vector<std::string> names;
+  for (LogError e : all) {
+    const std::string n = to_string(e);
+    EXPECT_NE(n, "unknown");
+    for (const auto& m : names) EXPECT_NE(n, m);
+    names.push_back(n);
+  }
 }

@@ -6,11 +6,13 @@
 // captures (lines starting with '$' or '!') are read too, with t and source empty. Line
 // recognition is per line, so a file may mix both; a line that is neither is LogError::not_nmea.
 // Lines end at LF, CR or CR LF, in any mixture (old loggers write CR only).
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <ios>
 #include <istream>
 #include <optional>
@@ -93,6 +95,8 @@ constexpr bool number_like(std::string_view tok) {
 }
 }  // namespace detail
 
+/// Reads lines from a stream. It buffers what it has read (4 KiB): do not read the same stream
+/// elsewhere while a reader uses it. No allocation.
 class LogReader {
  public:
   explicit LogReader(std::istream& in) : in_(in) {}
@@ -139,32 +143,75 @@ class LogReader {
 
  private:
   /// One line into buf_, without its line end (LF, CR or CR LF). A line longer than
-  /// kMaxLogLineLength is consumed to its end and flagged. false at the end of input.
-  /// Reads the stream buffer byte by byte (no sentry, so a live pipe is read as it arrives).
+  /// kMaxLogLineLength is consumed to its end and flagged. false at the end of input or on a
+  /// read error.
   bool read_line(std::string_view& line, bool& too_long) {
     if (done_) return false;
-    std::streambuf* sb = in_.rdbuf();
     std::size_t n = 0;
-    bool any = false;
-    int c = std::char_traits<char>::eof();
-    try {
-      if (!sb) throw std::ios_base::failure("no stream buffer");
-      for (;;) {
-        c = sb->sbumpc();
-        if (c == std::char_traits<char>::eof()) break;
-        if (c == '\n' && after_cr_) {  // the LF of a CR LF
-          after_cr_ = false;
+    bool any = false;  // a byte of this line (or its line end) was read
+    for (;;) {
+      if (bpos_ == bend_ && !refill()) {
+        if (read_error_ || !any) return false;
+        break;  // last line without a line end
+      }
+      if (after_cr_) {  // skip the LF of a CR LF, even when a refill split the pair
+        after_cr_ = false;
+        if (block_[bpos_] == '\n') {
+          ++bpos_;
           continue;
         }
-        after_cr_ = false;
-        any = true;
-        if (c == '\n') break;
-        if (c == '\r') {
-          after_cr_ = true;
-          break;
-        }
-        if (n < kMaxLogLineLength) buf_[n++] = static_cast<char>(c);
-        else too_long = true;
+      }
+      const char* const p = block_.data() + bpos_;
+      const char* const e = block_.data() + bend_;
+      const char* const q = block_.data() + next_eol();
+      const std::size_t run = static_cast<std::size_t>(q - p);
+      const std::size_t keep = std::min(run, kMaxLogLineLength - n);
+      std::memcpy(buf_.data() + n, p, keep);
+      n += keep;
+      if (keep < run) too_long = true;
+      bpos_ += run;
+      any = any || run > 0;
+      if (q != e) {
+        ++bpos_;
+        after_cr_ = (*q == '\r');
+        break;
+      }
+    }
+    ++line_no_;
+    line = std::string_view(buf_.data(), n);
+    return true;
+  }
+
+  /// Index in block_ of the first CR or LF at or after bpos_ (bend_ when none). memchr for each,
+  /// remembered until passed, so a file with only one of them is scanned once.
+  std::size_t next_eol() {
+    auto find = [this](char c, std::size_t& at) {
+      if (at >= bpos_ && at != kNotSearched) return;
+      const void* f = std::memchr(block_.data() + bpos_, c, bend_ - bpos_);
+      at = f ? static_cast<std::size_t>(static_cast<const char*>(f) - block_.data()) : bend_;
+    };
+    find('\n', next_lf_);
+    find('\r', next_cr_);
+    return std::min(next_lf_, next_cr_);
+  }
+
+  /// Next bytes of the stream into block_: what is buffered or known to be waiting (no
+  /// blocking beyond one byte, so a live pipe is read as it arrives). false at the end of
+  /// input or on a read error (read_error_ set); the stream's eofbit / badbit is set.
+  bool refill() {
+    bpos_ = bend_ = 0;
+    next_lf_ = next_cr_ = kNotSearched;
+    try {
+      std::streambuf* sb = in_.rdbuf();
+      if (!sb) throw std::ios_base::failure("no stream buffer");
+      const std::streamsize avail = sb->in_avail();
+      if (avail > 0) {
+        const auto want = std::min<std::streamsize>(avail, static_cast<std::streamsize>(block_.size()));
+        bend_ = static_cast<std::size_t>(sb->sgetn(block_.data(), want));
+      }
+      if (bend_ == 0) {
+        const int c = sb->sbumpc();  // blocks for one byte, or end of input
+        if (c != std::char_traits<char>::eof()) block_[bend_++] = static_cast<char>(c);
       }
     } catch (const std::ios_base::failure& e) {
       read_error_ = e.code();
@@ -173,13 +220,11 @@ class LogReader {
       done_ = true;
       return false;
     }
-    if (c == std::char_traits<char>::eof()) {
-      done_ = true;
+    if (bend_ == 0) {
       set_state(std::ios_base::eofbit);
-      if (!any) return false;
+      done_ = true;
+      return false;
     }
-    ++line_no_;
-    line = std::string_view(buf_.data(), n);
     return true;
   }
 
@@ -238,6 +283,10 @@ class LogReader {
 
   std::istream& in_;
   std::array<char, kMaxLogLineLength> buf_{};
+  std::array<char, 4096> block_{};  // bytes read from the stream, [bpos_, bend_) not yet used
+  std::size_t bpos_ = 0, bend_ = 0;
+  static constexpr std::size_t kNotSearched = static_cast<std::size_t>(-1);
+  std::size_t next_lf_ = kNotSearched, next_cr_ = kNotSearched;  // next_eol()'s memo
   std::size_t line_no_ = 0;
   bool after_cr_ = false;  // the last line ended at a CR: skip one LF that follows
   bool done_ = false;
