@@ -1,8 +1,9 @@
 // Framing + parsing throughput over a realistic mixed stream: per second of receive time
 // 1 GGA + 1 RMC (GPS, 1 Hz), 10 HDG (compass, 10 Hz), 50 VNYMR (IMU, 50 Hz), CRLF endings,
 // fed in 4 KiB chunks as a serial/TCP reader would. Reports sentences/s and bytes/s; run with
-//   bench_nmea --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
-// and read the median.
+//   bench_nmea --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+// and read the median. BM_LogReader reads the same sentences as a timestamped log
+// ("<t> <source> <sentence>", LF endings) through LogReader, as fuse_log does.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -10,6 +11,10 @@
 #include <string>
 #include <vector>
 
+#include <istream>
+#include <streambuf>
+
+#include <usv_fusion/log.hpp>
 #include <usv_fusion/nmea/decoder.hpp>
 #include <usv_fusion/nmea/framer.hpp>
 
@@ -107,6 +112,54 @@ void BM_FrameOnly(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * s.bytes.size()));
 }
 BENCHMARK(BM_FrameOnly)->Unit(benchmark::kMicrosecond);
+
+/// An istream over a string without copying it.
+class ViewBuf : public std::streambuf {
+ public:
+  explicit ViewBuf(const std::string& s) {
+    char* p = const_cast<char*>(s.data());
+    setg(p, p, p + s.size());
+  }
+};
+
+const std::string& mixed_log() {
+  static const std::string log = [] {
+    const Stream& s = mixed_stream();
+    std::string out;
+    LineFramer framer;
+    double t = 0.0;
+    framer.feed(s.bytes, [&](std::string_view line) {
+      char ts[32];
+      std::snprintf(ts, sizeof ts, "%.6f ", t);
+      t += 0.02;
+      ((out += ts) += line[1] == 'V' ? "imu " : "gps ") += line;
+      out += '\n';
+    });
+    return out;
+  }();
+  return log;
+}
+
+void BM_LogReader(benchmark::State& state) {
+  const std::string& log = mixed_log();
+  const std::size_t lines = mixed_stream().sentences;
+  for (auto _ : state) {
+    ViewBuf buf(log);
+    std::istream in(&buf);
+    usv_fusion::LogReader reader(in);
+    usv_fusion::LogLine l;
+    std::size_t n = 0, bytes = 0;
+    while (reader.next(l)) {
+      n += l.ok() ? 1 : 0;
+      bytes += l.sentence.size();
+    }
+    benchmark::DoNotOptimize(bytes);
+    if (n != lines) state.SkipWithError("not every line read");
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * lines));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * log.size()));
+}
+BENCHMARK(BM_LogReader)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
