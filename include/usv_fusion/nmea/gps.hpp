@@ -6,9 +6,9 @@
 // field count alone decides what a short sentence carries (older NMEA versions end earlier:
 // RMC has the magnetic variation's E/W from 11 fields (NMEA 2.0), the mode from 12 (2.3), the
 // navigational status from 13 (4.1); fields missing at the end are absent). Nothing is guessed
-// from a field's content: an 11-field RMC ending in 'E' or 'W' is a variation letter either
-// way, and a mode letter found there (the Saab R4 ends "...,010611,,A") is a misplaced
-// variation letter, dropped and counted.
+// from a field's content: the last field of an 11-field RMC is the variation's E/W whether it
+// is 'E' or 'W', and a mode letter found there (the Saab R4 ends "...,010611,,A") is not an
+// E/W: the variation is dropped and counted, no mode is guessed.
 //
 // Required and informative fields. A REQUIRED field is one a sample value or its validity is
 // taken from; present but malformed or out of range, it rejects the sentence (bad_field,
