@@ -123,7 +123,9 @@ TEST(InputRegressions, Issue8EstimatedFixesAndRmcFieldCounts) {
     const auto& f = sample<GpsFix>(r);
     EXPECT_EQ(f.quality, FixQuality::estimated);
     EXPECT_FALSE(f.position_valid);
-    EXPECT_EQ(r.count, 1);  // no velocity from a dead-reckoning RMC
+    // the velocity is passed on with its quality: the engine rejects and counts it
+    ASSERT_EQ(r.count, 2);
+    EXPECT_EQ(sample<GpsVelocity>(r, 1).quality, FixQuality::estimated);
   };
   auto valid_no_mode = [](int dropped) {
     return [dropped](const DecodeResult& r) {
@@ -142,7 +144,11 @@ TEST(InputRegressions, Issue8EstimatedFixesAndRmcFieldCounts) {
                         EXPECT_EQ(sample<GpsFix>(r).quality, FixQuality::estimated);
                         EXPECT_FALSE(sample<GpsFix>(r).position_valid);
                       }}},
-                 {4, {LogError::none, Error::none, [](const DecodeResult& r) { EXPECT_EQ(r.count, 0); }}},  // VTG mode E
+                 {4, {LogError::none, Error::none,
+                      [](const DecodeResult& r) {  // VTG mode E: passed on with its quality
+                        ASSERT_EQ(r.count, 1);
+                        EXPECT_EQ(sample<GpsVelocity>(r).quality, FixQuality::estimated);
+                      }}},
                  {5, {LogError::none, Error::none,
                       [](const DecodeResult& r) {  // GGA quality 6
                         EXPECT_EQ(sample<GpsFix>(r).quality, FixQuality::estimated);

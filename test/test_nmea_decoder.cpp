@@ -123,8 +123,9 @@ TEST(Decoder, RmcModeNotValidAndNavStatusV) {
   SampleDecoder d;
   auto r = d.decode(with_cs("GNRMC,181141.00,A,5230.88855,N,01327.85591,E,0.031,,190615,,,N"), 0.0);
   ASSERT_EQ(r.error, Error::none);
-  EXPECT_EQ(r.count, 1);
+  ASSERT_EQ(r.count, 2);  // the velocity carries mode N as its quality; the engine rejects it
   EXPECT_FALSE(get<GpsFix>(r).position_valid);
+  EXPECT_EQ(get<GpsVelocity>(r, 1).quality, FixQuality::invalid);
   r = d.decode(with_cs("GNRMC,181141.00,A,5230.88855,N,01327.85591,E,0.031,,190615,,,A,V"), 0.0);
   ASSERT_EQ(r.error, Error::none);
   EXPECT_FALSE(get<GpsFix>(r).position_valid);
@@ -548,10 +549,8 @@ TEST(Decoder, FaaModeSetsQualityAndOnlyMeasuredModesAreValid) {
     ASSERT_EQ(r.error, Error::none) << mode;
     EXPECT_EQ(get<GpsFix>(r).quality, m.q) << mode;
     EXPECT_EQ(get<GpsFix>(r).position_valid, m.valid) << "RMC " << mode;
-    ASSERT_EQ(r.count, m.valid ? 2 : 1) << "RMC velocity only from a measured fix: " << mode;
-    if (m.valid) {
-      EXPECT_EQ(get<GpsVelocity>(r, 1).quality, m.q) << mode;
-    }
+    ASSERT_EQ(r.count, 2) << "RMC velocity with its quality, for the engine to judge: " << mode;
+    EXPECT_EQ(get<GpsVelocity>(r, 1).quality, m.q) << mode;
 
     r = d.decode(with_cs("GNGLL,5230.88855,N,01327.85591,E,181141.00,A," + mode), 0.0);
     ASSERT_EQ(r.error, Error::none) << mode;

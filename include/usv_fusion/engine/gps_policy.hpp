@@ -30,9 +30,9 @@ class GpsPolicy {
   /// Why the fix is not a usable measurement, or nullopt.
   std::optional<SampleOutcome> unusable(const GpsFix& s) {
     if (s.origin == Origin::gga) last_gga_t_ = s.t;
-    if (!s.has_position()) return SampleOutcome::gps_no_fix;
     if (s.quality && !is_measurement(*s.quality))
       return *s.quality == FixQuality::invalid ? SampleOutcome::gps_no_fix : SampleOutcome::gps_not_measured;
+    if (!s.has_position()) return SampleOutcome::gps_no_fix;
     if (s.num_sats && *s.num_sats < c_.min_sats) return SampleOutcome::gps_low_quality;
     if (s.hdop && !(*s.hdop <= c_.max_hdop)) return SampleOutcome::gps_low_quality;
     return std::nullopt;

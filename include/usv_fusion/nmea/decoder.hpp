@@ -174,8 +174,10 @@ inline ImuSample to_imu(const VnimuMessage& m, double t) {
 }
 
 /// RMC velocity: only from a valid fix (rmc_valid) with a speed.
+/// RMC velocity: a speed with status A. A mode that is not a measurement (E, M, S, N) is passed on
+/// in `quality`: the engine rejects and counts it (one place decides, for every sentence type).
 inline std::optional<GpsVelocity> to_velocity(const RmcMessage& m, double t) {
-  if (!rmc_valid(m) || !m.sog_mps) return std::nullopt;
+  if (m.status != 'A' || m.nav_status == 'V' || !m.sog_mps) return std::nullopt;
   GpsVelocity v;
   v.t = t;
   v.utc_s = m.utc_s;
@@ -186,10 +188,10 @@ inline std::optional<GpsVelocity> to_velocity(const RmcMessage& m, double t) {
   return v;
 }
 
-/// VTG velocity: a speed, and the mode (when sent) a measurement.
+/// VTG velocity: a speed; its mode (when sent) in `quality`, for the engine to judge.
 inline std::optional<GpsVelocity> to_velocity(const VtgMessage& m, double t) {
   const auto q = faa_mode_quality(m.mode);
-  if (!m.sog_mps || !measured_or_unsent(q)) return std::nullopt;
+  if (!m.sog_mps) return std::nullopt;
   GpsVelocity v;
   v.t = t;
   v.speed_mps = *m.sog_mps;
