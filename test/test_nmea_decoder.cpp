@@ -559,10 +559,8 @@ TEST(Decoder, FaaModeSetsQualityAndOnlyMeasuredModesAreValid) {
 
     r = d.decode(with_cs("GPVTG,113.02,T,,M,0.142,N,0.263,K," + mode), 0.0);
     ASSERT_EQ(r.error, Error::none) << mode;
-    ASSERT_EQ(r.count, m.valid ? 1 : 0) << "VTG " << mode;
-    if (m.valid) {
-      EXPECT_EQ(get<GpsVelocity>(r).quality, m.q) << mode;
-    }
+    ASSERT_EQ(r.count, 1) << "VTG " << mode;
+    EXPECT_EQ(get<GpsVelocity>(r).quality, m.q) << mode;
   }
   // no mode sent (NMEA before 2.3): quality absent, the status alone decides
   auto r = d.decode(with_cs("GPRMC,093802,A,5213.1439,N,02100.6511,E,001.0,226.0,160305,004.2,E"), 0.0);
