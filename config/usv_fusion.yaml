@@ -23,6 +23,8 @@ gps:
   timeout_s: 3.0                         # no usable fix for longer: dead reckoning; (0, 3600]
   same_epoch_s: 0.02                     # without UTC: one type's sentences this close are one epoch; [0, 1]
   prefer_window_s: 2.5                   # GGA over RMC/GLL, RMC over VTG while it flows; [0, 60]
+  latency_s: 0.0                         # receive time minus measurement time of a fix; [0, 1]
+  align_utc: true                        # one measurement time per UTC epoch
   use_velocity: true                     # RMC/VTG speed and course as a measurement
   velocity_std_mps: 0.15                 # velocity 1-sigma per axis; (0, 100]
   min_speed_for_course_mps: 0.3          # below: course meaningless; [0, 100]
@@ -65,6 +67,7 @@ timing:
   time_reset_s: 5.0                      # a confirmed jump back beyond this: new time base; (0, 1e6]
   max_gap_s: 60.0                        # silence beyond this: re-initialise; (0, 86400]
   max_horizon_s: 2.0                     # state_at predicts at most this far; (0, 60]
+  history_s: 1.0                         # how late a measurement may be fused at its time; (0, 5]
 ukf:
   alpha: 1.0                             # Merwe sigma-point spread; (0, 10]
   beta: 2.0                              # prior knowledge of the distribution (2: Gaussian); [0, 10]

@@ -31,6 +31,8 @@ struct GpsConfig {
   double timeout_s = 3.0;           // no usable fix for longer: dead reckoning flagged
   double same_epoch_s = 0.02;       // without UTC: two sentences of one type this close in receive time are one epoch
   double prefer_window_s = 2.5;     // GGA preferred over RMC/GLL, RMC over VTG, while it flows within this
+  double latency_s = 0.0;           // receive time minus measurement time of a fix (its constant part)
+  bool align_utc = true;            // sentences of one UTC epoch share one measurement time (measurement_time.hpp)
   bool use_velocity = true;         // RMC/VTG speed and course as a velocity measurement
   double velocity_std_mps = 0.15;   // 1-sigma per axis
   double min_speed_for_course_mps = 0.3;  // below this a course is meaningless: only speed ~ 0 is used
@@ -86,6 +88,7 @@ struct TimingConfig {
   double time_reset_s = 5.0;          // a confirmed jump back larger than this is a new time base (re-initialise)
   double max_gap_s = 60.0;            // no input at all for longer: re-initialise
   double max_horizon_s = 2.0;         // state_at predicts at most this far past the last sample; further: stale
+  double history_s = 1.0;             // how late a measurement may be and still be fused at its time
 };
 
 struct UkfConfig {

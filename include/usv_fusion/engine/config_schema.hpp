@@ -72,6 +72,8 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
     c.gps.same_epoch_s);
   v(KeyInfo{"gps", "prefer_window_s", closed(0, 60), "GGA over RMC/GLL, RMC over VTG while it flows"},
     c.gps.prefer_window_s);
+  v(KeyInfo{"gps", "latency_s", closed(0, 1), "receive time minus measurement time of a fix"}, c.gps.latency_s);
+  v(KeyInfo{"gps", "align_utc", {}, "one measurement time per UTC epoch"}, c.gps.align_utc);
   v(KeyInfo{"gps", "use_velocity", {}, "RMC/VTG speed and course as a measurement"}, c.gps.use_velocity);
   v(KeyInfo{"gps", "velocity_std_mps", positive(100), "velocity 1-sigma per axis"}, c.gps.velocity_std_mps);
   v(KeyInfo{"gps", "min_speed_for_course_mps", closed(0, 100), "below: course meaningless"},
@@ -134,6 +136,8 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
     c.timing.time_reset_s);
   v(KeyInfo{"timing", "max_gap_s", positive(86400), "silence beyond this: re-initialise"}, c.timing.max_gap_s);
   v(KeyInfo{"timing", "max_horizon_s", positive(60), "state_at predicts at most this far"}, c.timing.max_horizon_s);
+  v(KeyInfo{"timing", "history_s", positive(5), "how late a measurement may be fused at its time"},
+    c.timing.history_s);
   // ukf
   v(KeyInfo{"ukf", "alpha", positive(10), "Merwe sigma-point spread"}, c.ukf.alpha);
   v(KeyInfo{"ukf", "beta", closed(0, 10), "prior knowledge of the distribution (2: Gaussian)"}, c.ukf.beta);

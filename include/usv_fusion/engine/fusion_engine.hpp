@@ -8,6 +8,8 @@
 //   CompassPolicy    one heading type per compass, the magnetic variation in force
 //   Initialiser      confirmed fixes + heading -> initial state and covariance
 //   GatedChannel<M>  the gate, the run of rejections and the reset, per measurement (eq. 5 rows)
+//   MeasurementTime  when a GPS sentence was measured (latency, UTC epochs)
+//   History          the recent past: a late measurement is fused at the time it was measured
 //   NavStateBuilder  the output state and its flags
 // Every push() ends in exactly one SampleOutcome, counted in one place. No heap allocation after
 // construction.
@@ -25,8 +27,10 @@
 #include "usv_fusion/engine/counters.hpp"
 #include "usv_fusion/engine/gated_channel.hpp"
 #include "usv_fusion/engine/gps_policy.hpp"
+#include "usv_fusion/engine/history.hpp"
 #include "usv_fusion/engine/imu_leveller.hpp"
 #include "usv_fusion/engine/initialiser.hpp"
+#include "usv_fusion/engine/measurement_time.hpp"
 #include "usv_fusion/engine/nav_state_builder.hpp"
 #include "usv_fusion/engine/propagator.hpp"
 #include "usv_fusion/engine/time_base.hpp"
@@ -69,6 +73,7 @@ template <class Filter> class BasicFusionEngine {
         vel_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_accel_mps2),
         heading_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections,
                          deg2rad(cfg_.plausibility.max_turn_rate_dps)),
+        measurement_time_(cfg_.gps), history_(cfg_.timing.history_s, cfg_.gps.latency_s > 0.0 || cfg_.gps.align_utc),
         builder_(cfg_) {
     if (cfg_.datum.use_configured) plane_.emplace(cfg_.datum.lat_deg, cfg_.datum.lon_deg, cfg_.datum.alt_m);
   }
@@ -114,6 +119,10 @@ template <class Filter> class BasicFusionEngine {
   using PositionChannel = GatedChannel<GpsPosition<double, Model>>;
   using VelocityChannel = GatedChannel<GpsVelocityEnu<double, Model>>;
   using HeadingChannel = GatedChannel<CompassYaw<double, Model>>;
+  using Past = History<Filter, Model>;
+  using Kind = typename Past::Kind;
+
+  static constexpr double kLateS = 1e-3;  // measured this much before the filter's time: fused in the past
 
   static EngineConfig checked(const EngineConfig& c) {
     const std::string err = validate(c);
@@ -133,6 +142,14 @@ template <class Filter> class BasicFusionEngine {
     const Input interval = propagator_.interval_input(s.t, u);
     if (auto drop = advance(s.t, std::nullopt, &interval)) return *drop;
     propagator_.hold(s.t, u);
+    if (initialised_) {
+      typename Past::Event e;
+      e.t = time();
+      e.interval = interval;
+      e.held = u;
+      history_.record(e);
+      history_.snapshot(time(), filter_, propagator_);
+    }
     return SampleOutcome::imu_used;
   }
 
@@ -163,9 +180,11 @@ template <class Filter> class BasicFusionEngine {
     const Eigen::Vector2d z = plane_->to_en(s.lat_deg, s.lon_deg);
     if (gps_.implausible(s.t, z, sd)) return SampleOutcome::gps_implausible;
     const Eigen::Matrix2d R = sd.cwiseAbs2().asDiagonal();
-    const SampleOutcome o = measure(gps_channel_, s.t, z, R, last_gps_used_t_, SampleOutcome::gps_used,
-                                    SampleOutcome::gps_gated, counters_.gps_resets);
-    if (last_gps_used_t_ == time()) gps_.note_position(s.t, z, sd);
+    const double used_before = last_gps_used_t_;
+    const SampleOutcome o = measure(gps_channel_, Kind::position, measurement_time_.of(s.t, s.utc_s), z, R,
+                                    last_gps_used_t_, SampleOutcome::gps_used, SampleOutcome::gps_gated,
+                                    counters_.gps_resets);
+    if (last_gps_used_t_ != used_before) gps_.note_position(s.t, z, sd);
     return o;
   }
 
@@ -187,8 +206,8 @@ template <class Filter> class BasicFusionEngine {
     if (!cfg_.gps.use_velocity) return SampleOutcome::velocity_unusable;
     const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * (gps_.velocity_std() * gps_.velocity_std());
     double unused_t = 0.0;
-    return measure(vel_channel_, s.t, z, R, unused_t, SampleOutcome::velocity_used, SampleOutcome::velocity_gated,
-                   counters_.velocity_resets);
+    return measure(vel_channel_, Kind::velocity, measurement_time_.of(s.t, s.utc_s), z, R, unused_t,
+                   SampleOutcome::velocity_used, SampleOutcome::velocity_gated, counters_.velocity_resets);
   }
 
   SampleOutcome handle(const CompassHeading& s) {
@@ -205,7 +224,7 @@ template <class Filter> class BasicFusionEngine {
       return SampleOutcome::waiting_for_init;
     }
     const Eigen::Matrix<double, 1, 1> R(sd * sd);
-    return measure(heading_channel_, s.t, z, R, last_compass_used_t_, SampleOutcome::compass_used,
+    return measure(heading_channel_, Kind::heading, time(), z, R, last_compass_used_t_, SampleOutcome::compass_used,
                    SampleOutcome::compass_gated, counters_.compass_resets);
   }
 
@@ -236,11 +255,39 @@ template <class Filter> class BasicFusionEngine {
     return std::nullopt;
   }
 
-  /// One gated update through its channel; the sample's outcome.
+  /// One gated update through its channel, at the measurement time t_meas: now, or, when that is
+  /// in the past and the history reaches it, at t_meas by re-propagation (History). The sample's outcome.
   template <class Channel, class Vec, class Cov>
-  SampleOutcome measure(Channel& ch, double t, const Vec& z, const Cov& R, double& last_used_t, SampleOutcome used,
-                        SampleOutcome gated, std::uint64_t& resets) {
-    switch (ch.update(filter_, t, z, R)) {
+  SampleOutcome measure(Channel& ch, Kind kind, double t_meas, const Vec& z, const Cov& R, double& last_used_t,
+                        SampleOutcome used, SampleOutcome gated, std::uint64_t& resets) {
+    SampleOutcome outcome = gated;
+    auto apply = [&](Filter& f, typename Past::Event& e, bool& record) {
+      const ChannelResult r = ch.update(f, t_meas, z, R);
+      outcome = outcome_of(r, last_used_t, used, gated, resets);
+      record = r == ChannelResult::used || r == ChannelResult::reset;
+      if (record) e = event(r == ChannelResult::reset ? reset_kind(kind) : kind, z, R);
+      return r != ChannelResult::fault;
+    };
+    if (history_.enabled() && t_meas < time() - kLateS) {
+      switch (history_.fuse_late(t_meas, time(), filter_, apply)) {
+        case Past::LateResult::fused: return outcome;
+        case Past::LateResult::fault: fault_since_init_ = true; return SampleOutcome::filter_faults;
+        case Past::LateResult::too_old: break;  // older than the history: fused now
+      }
+    }
+    typename Past::Event e;
+    bool record = false;
+    apply(filter_, e, record);
+    if (record) {
+      e.t = time();
+      history_.record(e);
+    }
+    return outcome;
+  }
+
+  SampleOutcome outcome_of(ChannelResult r, double& last_used_t, SampleOutcome used, SampleOutcome gated,
+                           std::uint64_t& resets) {
+    switch (r) {
       case ChannelResult::used: last_used_t = time(); return used;
       case ChannelResult::gated: return gated;
       case ChannelResult::refused: ++counters_.resets_refused; return gated;
@@ -249,6 +296,17 @@ template <class Filter> class BasicFusionEngine {
     }
     fault_since_init_ = true;
     return SampleOutcome::filter_faults;
+  }
+
+  static Kind reset_kind(Kind k) {
+    return k == Kind::position ? Kind::position_reset : k == Kind::velocity ? Kind::velocity_reset : Kind::heading_reset;
+  }
+  template <class Vec, class Cov> static typename Past::Event event(Kind kind, const Vec& z, const Cov& R) {
+    typename Past::Event e;
+    e.kind = kind;
+    e.z.template head<Vec::RowsAtCompileTime>() = z;
+    e.R.template topLeftCorner<Vec::RowsAtCompileTime, Vec::RowsAtCompileTime>() = R;
+    return e;
   }
 
   void try_initialise() {
@@ -269,6 +327,7 @@ template <class Filter> class BasicFusionEngine {
     gps_channel_.clear();
     vel_channel_.clear();
     heading_channel_.clear();
+    history_.clear();
     ++counters_.initialisations;
   }
 
@@ -281,6 +340,8 @@ template <class Filter> class BasicFusionEngine {
     gps_.reset();
     compass_.reset();
     init_.reset();
+    measurement_time_.clear();
+    history_.clear();
     return std::nullopt;
   }
 
@@ -308,6 +369,8 @@ template <class Filter> class BasicFusionEngine {
   PositionChannel gps_channel_;
   VelocityChannel vel_channel_;
   HeadingChannel heading_channel_;
+  MeasurementTime measurement_time_;
+  Past history_;
   NavStateBuilder builder_;
   std::optional<LocalTangentPlane> plane_;
   EngineCounters counters_;

@@ -16,6 +16,23 @@
 namespace usv_fusion {
 
 /// used; gated (rejected); refused (gated, and a reset was due but the run disagreed); reset; fault.
+/// Sets the components Meas measures to z with covariance R, decorrelated from the rest.
+template <class Meas, class Filter>
+bool reset_measured_states(Filter& f, const typename Meas::Vector& z, const typename Meas::Cov& R) {
+  auto x = f.state();
+  auto P = f.covariance();
+  const typename Meas::Vector zx = Meas::add(z, Meas::Vector::Zero());  // angles wrapped
+  for (int a = 0; a < Meas::kDim; ++a) {
+    const int k = Meas::kIndex[a];
+    x[k] = zx[a];
+    P.row(k).setZero();
+    P.col(k).setZero();
+  }
+  for (int a = 0; a < Meas::kDim; ++a)
+    for (int b = 0; b < Meas::kDim; ++b) P(Meas::kIndex[a], Meas::kIndex[b]) = R(a, b);
+  return f.reset(x, P) == FilterStatus::ok;
+}
+
 enum class ChannelResult : std::uint8_t { used, gated, refused, reset, fault };
 
 template <class Meas> class GatedChannel {
@@ -41,7 +58,7 @@ template <class Meas> class GatedChannel {
     if (rejected_ < max_rejections_) return ChannelResult::gated;
     if (agreeing_ < max_rejections_) return ChannelResult::refused;
     rejected_ = agreeing_ = 0;
-    return reset_to(f, z, R) ? ChannelResult::reset : ChannelResult::fault;
+    return reset_measured_states<Meas>(f, z, R) ? ChannelResult::reset : ChannelResult::fault;
   }
 
   void clear() { rejected_ = agreeing_ = 0; }
@@ -59,22 +76,6 @@ template <class Meas> class GatedChannel {
     for (int i = 0; i < Meas::kDim; ++i)
       if (!(std::abs(d[i]) <= rate_ * dt + 3.0 * std::sqrt(last_.var[i] + R(i, i)))) return false;
     return true;
-  }
-
-  /// Sets the measured components of the state to z with covariance R, decorrelated from the rest.
-  template <class Filter> bool reset_to(Filter& f, const Vector& z, const Cov& R) const {
-    auto x = f.state();
-    auto P = f.covariance();
-    const Vector zx = Meas::add(Meas::h(x), Meas::residual(z, Meas::h(x)));  // z on the state's manifold
-    for (int i = 0; i < Meas::kDim; ++i) {
-      const int k = Meas::kIndex[i];
-      x[k] = zx[i];
-      P.row(k).setZero();
-      P.col(k).setZero();
-    }
-    for (int i = 0; i < Meas::kDim; ++i)
-      for (int j = 0; j < Meas::kDim; ++j) P(Meas::kIndex[i], Meas::kIndex[j]) = R(i, j);
-    return f.reset(x, P) == FilterStatus::ok;
   }
 
   double gate_;

@@ -22,6 +22,7 @@ template <class Model> class Propagator {
   using StateCov = typename Model::StateCov;
   using Noise = NoiseDensities<typename Model::Scalar>;
 
+  Propagator() : Propagator(EngineConfig{}) {}
   explicit Propagator(const EngineConfig& c)
       : step_(c.timing.max_predict_step_s), timeout_(c.imu.timeout_s),
         with_imu_{c.imu.accel_psd, c.imu.yaw_rate_psd, c.imu.accel_bias_psd, c.imu.yaw_rate_bias_psd},
@@ -36,6 +37,8 @@ template <class Model> class Propagator {
     if (!fresh(t)) return held_;
     return Input{0.5 * (held_.ax + u.ax), 0.5 * (held_.ay + u.ay), 0.5 * (held_.yaw_rate + u.yaw_rate)};
   }
+
+  const Input& held() const { return held_; }
 
   /// The IMU reading u at time t is now the held input.
   void hold(double t, const Input& u) {

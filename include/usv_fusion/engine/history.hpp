@@ -1,0 +1,180 @@
+#pragma once
+// History: the filter's recent past, so that a late measurement (a GPS fix received 0.1-0.3 s
+// after its epoch) is fused at the time it was measured, and the output is still the current
+// state (as robot_localization's history and PX4's delayed horizon do, here by re-propagation):
+//   - snapshots of the filter and the propagator at most every kSnapshotSpacingS, over
+//     timing.history_s;
+//   - every event that changed the filter since the oldest snapshot: IMU inputs, used
+//     measurements, resets.
+// fuse_late(): restore the newest snapshot at or before the measurement time, replay the events up
+// to it, apply the late measurement there (gated as usual), replay the rest, predict to now.
+// Buffers are allocated once, at construction; replayed measurements are applied without a
+// second gate (they were accepted when they arrived).
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "usv_fusion/engine/gated_channel.hpp"
+#include "usv_fusion/engine/propagator.hpp"
+#include "usv_fusion/filter/status.hpp"
+#include "usv_fusion/models/measurements.hpp"
+
+namespace usv_fusion {
+
+template <class Filter, class Model> class History {
+ public:
+  using Input = typename Model::Input;
+  using Prop = Propagator<Model>;
+  enum class Kind : std::uint8_t { imu, position, velocity, heading, position_reset, velocity_reset, heading_reset };
+  struct Event {
+    double t = 0.0;
+    Kind kind = Kind::imu;
+    Input interval{}, held{};                                // imu: the interval's input, the new held one
+    Eigen::Vector2d z = Eigen::Vector2d::Zero();             // measurement (heading: z[0])
+    Eigen::Matrix2d R = Eigen::Matrix2d::Zero();             // its covariance (heading: R(0, 0))
+  };
+  enum class LateResult : std::uint8_t { fused, too_old, fault };
+
+  History(double window_s, bool enabled) : window_(window_s), enabled_(enabled) {
+    if (!enabled_) return;
+    snaps_.resize(static_cast<std::size_t>(std::ceil(window_s / kSnapshotSpacingS)) + 4);
+    events_.resize(static_cast<std::size_t>(std::ceil(window_s * kMaxEventRateHz)) + 64);
+  }
+
+  bool enabled() const { return enabled_; }
+  void clear() {
+    base_ += n_events_;
+    n_snaps_ = n_events_ = 0;
+  }
+
+  /// The live engine changed the filter at time e.t (events arrive in time order).
+  void record(const Event& e) {
+    if (!enabled_) return;
+    if (n_events_ == events_.size()) drop_oldest_event();
+    event(n_events_++) = e;
+  }
+
+  /// The filter and propagator at time t (after the IMU sample at t was applied); forgets what is
+  /// older than the window (one snapshot at or before now - window is kept).
+  void snapshot(double t, const Filter& f, const Prop& p) {
+    if (!enabled_) return;
+    take_snapshot(t, f, p, base_ + n_events_);
+    while (n_snaps_ > 2 && snap(1).t <= t - window_) drop_oldest_snapshot();
+    while (n_events_ > 0 && base_ < snap(0).first_event) drop_oldest_event();
+  }
+
+  /// Fuses a measurement taken at t_late < t_now into `live`. apply(filter) performs the gated update
+  /// on the restored filter and returns what it did (the engine's channel result) and the event to
+  /// record (kind, z, R), or nothing to record; ChannelFault means the filter must not be used.
+  template <class Apply> LateResult fuse_late(double t_late, double t_now, Filter& live, Apply&& apply) {
+    std::size_t s = n_snaps_;
+    while (s > 0 && snap(s - 1).t > t_late) --s;
+    if (s == 0) return LateResult::too_old;
+    if (snap(s - 1).first_event < base_) return LateResult::too_old;  // its events are gone
+    Filter f = snap(s - 1).filter;
+    Prop p = snap(s - 1).prop;
+    double t = snap(s - 1).t;
+    std::size_t i = static_cast<std::size_t>(snap(s - 1).first_event - base_);
+    n_snaps_ = s;  // later snapshots are rebuilt by the replay
+    for (; i < n_events_ && event(i).t <= t_late; ++i)
+      if (!replay(f, p, t, event(i), i)) return LateResult::fault;
+    if (!p.predict(f, t, t_late)) return LateResult::fault;
+    t = t_late;
+    Event late;
+    bool record_late = false;
+    if (!apply(f, late, record_late)) return LateResult::fault;
+    if (record_late) {
+      late.t = t_late;
+      insert(i, late);
+      ++i;
+    }
+    for (; i < n_events_; ++i)
+      if (!replay(f, p, t, event(i), i)) return LateResult::fault;
+    if (t_now > t && !p.predict(f, t, t_now)) return LateResult::fault;
+    live = f;
+    return LateResult::fused;
+  }
+
+ private:
+  static constexpr double kSnapshotSpacingS = 0.01;  // at most 100 snapshots per second
+  static constexpr double kMaxEventRateHz = 1200.0;  // a 1 kHz IMU plus every other sensor
+
+  struct Snapshot {
+    double t = 0.0;
+    std::uint64_t first_event = 0;  // absolute index of the first event it does not include
+    Filter filter;
+    Prop prop;
+  };
+  using Position = GpsPosition<double, Model>;
+  using Velocity = GpsVelocityEnu<double, Model>;
+  using Heading = CompassYaw<double, Model>;
+
+  /// Replays event e (at relative index i) on (f, p), which are at time t.
+  bool replay(Filter& f, Prop& p, double& t, const Event& e, std::size_t i) {
+    if (e.t > t) {
+      if (!(e.kind == Kind::imu ? p.predict(f, t, e.t, e.interval) : p.predict(f, t, e.t))) return false;
+      t = e.t;
+    }
+    switch (e.kind) {
+      case Kind::imu:
+        p.hold(e.t, e.held);
+        take_snapshot(e.t, f, p, base_ + i + 1);  // (no trimming here: the replay walks the event indices)
+        return true;
+      case Kind::position: return f.template update<Position>(e.z, e.R).status != FilterStatus::fault_not_pd;
+      case Kind::velocity: return f.template update<Velocity>(e.z, e.R).status != FilterStatus::fault_not_pd;
+      case Kind::heading:
+        return f.template update<Heading>(typename Heading::Vector(e.z[0]), typename Heading::Cov(e.R(0, 0))).status !=
+               FilterStatus::fault_not_pd;
+      case Kind::position_reset: return reset_measured_states<Position>(f, e.z, e.R);
+      case Kind::velocity_reset: return reset_measured_states<Velocity>(f, e.z, e.R);
+      case Kind::heading_reset:
+        return reset_measured_states<Heading>(f, typename Heading::Vector(e.z[0]), typename Heading::Cov(e.R(0, 0)));
+    }
+    return false;
+  }
+
+  void take_snapshot(double t, const Filter& f, const Prop& p, std::uint64_t first_event) {
+    if (n_snaps_ > 0 && t - snap(n_snaps_ - 1).t < kSnapshotSpacingS) return;
+    if (n_snaps_ == snaps_.size()) drop_oldest_snapshot();
+    Snapshot& s = snap(n_snaps_++);
+    s.t = t;
+    s.first_event = first_event;
+    s.filter = f;
+    s.prop = p;
+  }
+
+  // Rings: element k (0 = oldest) lives at (head + k) % capacity.
+  Event& event(std::size_t k) { return events_[(event_head_ + k) % events_.size()]; }
+  Snapshot& snap(std::size_t k) { return snaps_[(snap_head_ + k) % snaps_.size()]; }
+  void drop_oldest_event() {
+    event_head_ = (event_head_ + 1) % events_.size();
+    --n_events_;
+    ++base_;
+  }
+  void drop_oldest_snapshot() {
+    snap_head_ = (snap_head_ + 1) % snaps_.size();
+    --n_snaps_;
+  }
+  void insert(std::size_t at, const Event& e) {
+    if (n_events_ == events_.size()) {
+      if (at == 0) return;
+      drop_oldest_event();
+      --at;
+    }
+    for (std::size_t k = n_events_; k > at; --k) event(k) = event(k - 1);
+    event(at) = e;
+    ++n_events_;
+  }
+
+  double window_;
+  bool enabled_;
+  std::vector<Snapshot> snaps_;
+  std::vector<Event> events_;
+  std::size_t snap_head_ = 0, n_snaps_ = 0, event_head_ = 0, n_events_ = 0;
+  std::uint64_t base_ = 0;  // absolute index of event(0)
+};
+
+}  // namespace usv_fusion
