@@ -1,7 +1,11 @@
 #pragma once
 // One simulated run, end to end through the product's path: Simulator -> timestamped sentences
 // -> Replay (SampleDecoder + FusionEngine, UKF and optionally EKF) -> NavState on the output grid,
-// scored against the truth trajectory. Raw errors are those of the decoded sensor samples.
+// scored against the truth (the hull's reference point and heading, sim/hull.hpp).
+// Every error is taken against the truth at the time the quantity refers to: a fused state at its
+// output time; a raw fix and its velocity at their epoch (the UTC in the sentence, which precedes
+// the receive time by the receiver's latency); a compass reading at its receive time.
+// Raw errors are those of the samples exactly as decoded.
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -67,6 +71,7 @@ struct RunResult {
   std::uint64_t seed = 0;
   double duration_s = 0.0;
   Rmse raw_pos, raw_vel, raw_hdg;
+  Rmse gps_floor;  // the GPS error's correlated (Gauss-Markov) part over the emitted fixes: no filter removes it
   FilterScore ukf, ekf, paper;
   RmseOverTime raw_pos_t, raw_hdg_t;  // raw errors binned over time (over_time_bin_s)
   std::vector<RawPoint> raw_gps;          // when keep_tracks
@@ -75,13 +80,22 @@ struct RunResult {
   sim::SimStats sim;
 };
 
+/// The log time of a GPS epoch from the UTC of its sentence (seconds of the day; the day wraps),
+/// or `fallback` when the sentence carried none.
+inline double epoch_time(const std::optional<double>& utc_s, double utc_start_s, double fallback) {
+  if (!utc_s) return fallback;
+  double t = *utc_s - utc_start_s;
+  if (t < -43200.0) t += 86400.0;
+  return t;
+}
+
 namespace detail {
 
 inline double heading_diff_deg(double a_deg, double b_deg) { return rad2deg(wrap_pi(deg2rad(a_deg - b_deg))); }
 
 template <class Engine> class ScoredReplay {
  public:
-  ScoredReplay(const EngineConfig& cfg, const RunOptions& opt, const sim::Trajectory& truth, const LocalTangentPlane& plane,
+  ScoredReplay(const EngineConfig& cfg, const RunOptions& opt, const sim::HullMotion& truth, const LocalTangentPlane& plane,
                FilterScore& score)
       : engine_(cfg), replay_(engine_, opt.rate_hz), opt_(opt), truth_(truth), plane_(plane), score_(score) {
     score_.pos_t = RmseOverTime(opt.over_time_bin_s);
@@ -99,11 +113,11 @@ template <class Engine> class ScoredReplay {
 
  private:
   void score(const NavState& s) {
-    const sim::TruthState tr = truth_.at(s.t);
+    const sim::HullState tr = truth_.at(s.t);
     const Eigen::Vector2d en = plane_.to_en(s.lat_deg, s.lon_deg);  // the truth's plane, via lat/lon
-    const Eigen::Vector2d e = en - tr.pos_en;
+    const Eigen::Vector2d e = en - tr.track.pos_en;
     const double pos_err = e.norm();
-    const double vel_err = (Eigen::Vector2d(s.ve_mps, s.vn_mps) - tr.vel_en).norm();
+    const double vel_err = (Eigen::Vector2d(s.ve_mps, s.vn_mps) - tr.track.vel_en).norm();
     const double hdg_err = heading_diff_deg(s.heading_deg, tr.heading_deg());
     score_.pos.add_sq(pos_err * pos_err);
     score_.vel.add_sq(vel_err * vel_err);
@@ -125,7 +139,7 @@ template <class Engine> class ScoredReplay {
   Engine engine_;
   Replay<Engine> replay_;
   const RunOptions& opt_;
-  const sim::Trajectory& truth_;
+  const sim::HullMotion& truth_;
   const LocalTangentPlane& plane_;
   FilterScore& score_;
 };
@@ -140,7 +154,7 @@ inline RunResult run_scenario(const sim::Scenario& scenario, const RunOptions& o
   sc.truth_lat_lon = opt.keep_tracks;
   const sim::Simulator simulator(scenario, sc, seed);
   r.duration_s = simulator.duration();
-  const sim::Trajectory& truth = simulator.trajectory();
+  const sim::HullMotion& truth = simulator.hull();
   const LocalTangentPlane plane(scenario.datum.lat_deg, scenario.datum.lon_deg, scenario.datum.h_m);
 
   r.raw_pos_t = RmseOverTime(opt.over_time_bin_s);
@@ -155,7 +169,7 @@ inline RunResult run_scenario(const sim::Scenario& scenario, const RunOptions& o
   auto on_sample = [&](const SensorSample& s) {
     if (const auto* f = std::get_if<GpsFix>(&s)) {
       if (!f->has_position() || !f->quality) return;  // GGA only: RMC repeats the same fix
-      const sim::TruthState tr = truth.at(f->t - sc.gps.latency_s);
+      const sim::TruthState tr = truth.trajectory().at(epoch_time(f->utc_s, sc.utc_start_s, f->t - sc.gps.latency_s));
       const Eigen::Vector2d en = plane.to_en(f->lat_deg, f->lon_deg);
       const double e = (en - tr.pos_en).norm();
       r.raw_pos.add_sq(e * e);
@@ -163,7 +177,7 @@ inline RunResult run_scenario(const sim::Scenario& scenario, const RunOptions& o
       if (opt.keep_tracks) r.raw_gps.push_back({f->t, en.x(), en.y(), e});
     } else if (const auto* v = std::get_if<GpsVelocity>(&s)) {
       if (!v->course_true_deg) return;
-      const sim::TruthState tr = truth.at(v->t - sc.gps.latency_s);
+      const sim::TruthState tr = truth.trajectory().at(epoch_time(v->utc_s, sc.utc_start_s, v->t - sc.gps.latency_s));
       const double c = deg2rad(*v->course_true_deg);
       const double e = (Eigen::Vector2d(v->speed_mps * std::sin(c), v->speed_mps * std::cos(c)) - tr.vel_en).norm();
       r.raw_vel.add_sq(e * e);
@@ -190,6 +204,8 @@ inline RunResult run_scenario(const sim::Scenario& scenario, const RunOptions& o
   ukf.finish();
   if (ekf) ekf->finish();
   if (paper) paper->finish();
+  for (const auto& g : r.sim.gps_errors)
+    if (g.has_position) r.gps_floor.add_sq(g.markov_en.squaredNorm());
   return r;
 }
 

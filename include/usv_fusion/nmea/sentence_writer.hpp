@@ -230,6 +230,22 @@ inline std::string_view write_rmc(SentenceWriter& w, const RmcData& d) {
   return w.character(d.valid ? d.mode : 'N').finish();
 }
 
+/// GST: the receiver's error statistics, 1-sigma [m] (added for the simulator's at-sea runs).
+struct GstData {
+  std::string_view talker = "GP";
+  double utc_s = 0.0;
+  double rms_m = 0.0;          // RMS of the pseudorange residuals (here: of the position error)
+  double std_major_m = 0.0, std_minor_m = 0.0, orient_deg = 0.0;  // error ellipse
+  double std_lat_m = 0.0, std_lon_m = 0.0, std_alt_m = 0.0;
+};
+
+inline std::string_view write_gst(SentenceWriter& w, const GstData& d) {
+  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'G', 'S', 'T', 0};
+  return w.begin(std::string_view(addr, 5)).utc_time(d.utc_s, 2).fixed(d.rms_m, 2).fixed(d.std_major_m, 2)
+      .fixed(d.std_minor_m, 2).fixed(d.orient_deg, 1).fixed(d.std_lat_m, 2).fixed(d.std_lon_m, 2).fixed(d.std_alt_m, 2)
+      .finish();
+}
+
 /// HDG: magnetic sensor heading, deviation and variation (East positive, written with E/W).
 struct HdgData {
   std::string_view talker = "HC";

@@ -20,7 +20,12 @@ constexpr std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
 
 /// Independent streams per sensor, so that changing one sensor (or a fault) does not change the
 /// noise another sensor sees for the same seed.
-enum class RngStream : std::uint64_t { gps = 1, compass = 2, imu = 3, imu_bias = 4, gps_markov = 5 };
+enum class RngStream : std::uint64_t {
+  gps = 1, compass = 2, imu = 3, imu_bias = 4, gps_markov = 5,
+  // The at-sea effects (sim/at_sea.hpp): each its own stream, so that switching one effect on or
+  // off changes nothing else that a seed produces.
+  compass_markov = 6, imu_bias_walk = 7, imu_attitude = 8, at_sea_params = 9
+};
 
 class Rng {
  public:
@@ -29,6 +34,9 @@ class Rng {
 
   /// Uniform in [0, 1) with 53 random bits.
   double uniform01() { return static_cast<double>(eng_() >> 11) * 0x1.0p-53; }
+
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
 
   /// Standard normal N(0, 1), Marsaglia's polar method (pairs; the spare is cached).
   double normal() {
