@@ -168,7 +168,7 @@ inline RunResult run_scenario(const sim::Scenario& scenario, const RunOptions& o
   // Raw sensor errors, from the samples exactly as decoded (UKF replay's decoder).
   auto on_sample = [&](const SensorSample& s) {
     if (const auto* f = std::get_if<GpsFix>(&s)) {
-      if (!f->has_position() || !f->quality) return;  // GGA only: RMC repeats the same fix
+      if (!f->has_position() || f->origin != Origin::gga) return;  // GGA only: RMC repeats the same fix
       const sim::TruthState tr = truth.trajectory().at(epoch_time(f->utc_s, sc.utc_start_s, f->t - sc.gps.latency_s));
       const Eigen::Vector2d en = plane.to_en(f->lat_deg, f->lon_deg);
       const double e = (en - tr.pos_en).norm();
