@@ -67,6 +67,14 @@ struct CurrentParams {
   bool active() const { return speed_start_mps != 0.0 || speed_end_mps != 0.0; }
 };
 
+/// The hull's rotation and angular motion at one instant, computed once for all the quantities
+/// that need them (HullState::kinematics()).
+struct HullKinematics {
+  Eigen::Matrix3d r_ned_frd = Eigen::Matrix3d::Identity();  // body FRD -> NED
+  Eigen::Vector3d rate_frd = Eigen::Vector3d::Zero();       // angular rate, FRD [rad/s]
+  Eigen::Vector3d accel_frd = Eigen::Vector3d::Zero();      // its time derivative [rad/s^2]
+};
+
 /// The hull at one instant. Angles in radians; ENU for the plane quantities.
 struct HullState {
   TruthState track;                                     // ground track: position, ground velocity, course
@@ -89,31 +97,30 @@ struct HullState {
   /// 3-2-1 yaw of FRD in NED (the true heading) and its rates.
   double yaw_ned_rad() const { return kPi<double> / 2.0 - yaw_rad; }
 
-  Eigen::Matrix3d r_ned_frd() const {
-    return (Eigen::AngleAxisd(yaw_ned_rad(), Eigen::Vector3d::UnitZ()) *
-            Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()) *
-            Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitX()))
-        .toRotationMatrix();
-  }
-
-  /// Angular rate of the body, FRD [rad/s], from the Euler-angle rates (header comment).
-  Eigen::Vector3d body_rate_frd() const {
+  /// R_ned_frd = Rz(yaw) Ry(pitch) Rx(roll), the body rate from the Euler-angle rates (header
+  /// comment) and its time derivative; one set of sines and cosines for all three.
+  HullKinematics kinematics() const {
     const double sr = std::sin(roll_rad), cr = std::cos(roll_rad);
     const double sp = std::sin(pitch_rad), cp = std::cos(pitch_rad);
-    const double yd = -yaw_rate_rps;  // NED yaw rate
-    return {roll_rate_rps - yd * sp, pitch_rate_rps * cr + yd * sr * cp, -pitch_rate_rps * sr + yd * cr * cp};
-  }
-
-  /// Time derivative of body_rate_frd() [rad/s^2].
-  Eigen::Vector3d body_angular_accel_frd() const {
-    const double sr = std::sin(roll_rad), cr = std::cos(roll_rad);
-    const double sp = std::sin(pitch_rad), cp = std::cos(pitch_rad);
-    const double rd = roll_rate_rps, pd = pitch_rate_rps, yd = -yaw_rate_rps;
+    const double sy = std::sin(yaw_ned_rad()), cy = std::cos(yaw_ned_rad());
+    HullKinematics k;
+    k.r_ned_frd << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,             //
+        -sp, cp * sr, cp * cr;
+    const double rd = roll_rate_rps, pd = pitch_rate_rps, yd = -yaw_rate_rps;  // NED yaw rate
     const double rdd = roll_accel_rps2, pdd = pitch_accel_rps2, ydd = -yaw_accel_rps2;
-    return {rdd - ydd * sp - yd * cp * pd,
-            pdd * cr - pd * sr * rd + ydd * sr * cp + yd * (cr * cp * rd - sr * sp * pd),
-            -pdd * sr - pd * cr * rd + ydd * cr * cp + yd * (-sr * cp * rd - cr * sp * pd)};
+    k.rate_frd = {rd - yd * sp, pd * cr + yd * sr * cp, -pd * sr + yd * cr * cp};
+    k.accel_frd = {rdd - ydd * sp - yd * cp * pd,
+                   pdd * cr - pd * sr * rd + ydd * sr * cp + yd * (cr * cp * rd - sr * sp * pd),
+                   -pdd * sr - pd * cr * rd + ydd * cr * cp + yd * (-sr * cp * rd - cr * sp * pd)};
+    return k;
   }
+
+  Eigen::Matrix3d r_ned_frd() const { return kinematics().r_ned_frd; }
+  /// Angular rate of the body, FRD [rad/s], from the Euler-angle rates (header comment).
+  Eigen::Vector3d body_rate_frd() const { return kinematics().rate_frd; }
+  /// Time derivative of body_rate_frd() [rad/s^2].
+  Eigen::Vector3d body_angular_accel_frd() const { return kinematics().accel_frd; }
 
   /// Acceleration of the reference point in NED [m/s^2]: the track's ground acceleration plus heave.
   Eigen::Vector3d accel_ned() const {
@@ -124,21 +131,25 @@ struct HullState {
   }
 
   /// Acceleration in NED of a point fixed to the hull at r_frd from the reference point.
-  Eigen::Vector3d point_accel_ned(const Eigen::Vector3d& r_frd) const {
-    const Eigen::Vector3d w = body_rate_frd(), dw = body_angular_accel_frd();
-    return accel_ned() + r_ned_frd() * (dw.cross(r_frd) + w.cross(w.cross(r_frd)));
+  Eigen::Vector3d point_accel_ned(const Eigen::Vector3d& r_frd, const HullKinematics& k) const {
+    return accel_ned() + k.r_ned_frd * (k.accel_frd.cross(r_frd) + k.rate_frd.cross(k.rate_frd.cross(r_frd)));
   }
+  Eigen::Vector3d point_accel_ned(const Eigen::Vector3d& r_frd) const { return point_accel_ned(r_frd, kinematics()); }
 
   /// Specific force in FRD at r_frd: f = R^T (a - g_n).
+  Eigen::Vector3d specific_force_frd(const Eigen::Vector3d& r_frd, double g, const HullKinematics& k) const {
+    return k.r_ned_frd.transpose() * (point_accel_ned(r_frd, k) - Eigen::Vector3d(0.0, 0.0, g));
+  }
   Eigen::Vector3d specific_force_frd(const Eigen::Vector3d& r_frd, double g) const {
-    return r_ned_frd().transpose() * (point_accel_ned(r_frd) - Eigen::Vector3d(0.0, 0.0, g));
+    return specific_force_frd(r_frd, g, kinematics());
   }
 
   /// Offset (NED) and velocity (NED) of a point fixed to the hull at r_frd.
   Eigen::Vector3d point_offset_ned(const Eigen::Vector3d& r_frd) const { return r_ned_frd() * r_frd; }
   Eigen::Vector3d point_velocity_ned(const Eigen::Vector3d& r_frd) const {
+    const HullKinematics k = kinematics();
     const Eigen::Vector3d v(track.vel_en.y(), track.vel_en.x(), -heave_rate_mps);
-    return v + r_ned_frd() * body_rate_frd().cross(r_frd);
+    return v + k.r_ned_frd * k.rate_frd.cross(r_frd);
   }
 };
 
@@ -279,7 +290,7 @@ class HullMotion {
   void lagged_lateral(double t, double& L, double& dL, double& ddL) const {
     const double tau = hull_.heel_lag_s;
     for (const auto& tn : turns_) {
-      if (t <= tn.t0) continue;
+      if (t <= tn.t0 || (tau > 0.0 && t - tn.t1 > 50.0 * tau)) continue;  // not yet, or decayed below 1e-21
       if (!(tau > 0.0)) {
         if (t < tn.t1) L += tn.a_left;
         continue;

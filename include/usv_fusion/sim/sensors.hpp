@@ -302,15 +302,18 @@ class ImuModel {
     // Earth field in NED with declination D = variation, in the body.
     const double dec = deg2rad(variation_deg_), psi = deg2rad(hdg_true);
     const double fn = p_.mag_horizontal_gauss * std::cos(dec), fe = p_.mag_horizontal_gauss * std::sin(dec);
-    Eigen::Vector3d mag;
-    if (h.level) {
+    Eigen::Vector3d mag, f, w;
+    if (h.level && p_.lever_arm_frd.isZero(0.0)) {  // the planar formulas, term for term
       mag = Eigen::Vector3d(fn * std::cos(psi) + fe * std::sin(psi), -fn * std::sin(psi) + fe * std::cos(psi), p_.mag_down_gauss);
+      f = ideal_accel_frd(h, p_.gravity_mps2);
+      w = ideal_gyro_frd(h);
     } else {
-      mag = h.r_ned_frd().transpose() * Eigen::Vector3d(fn, fe, p_.mag_down_gauss);
+      const HullKinematics k = h.kinematics();
+      mag = k.r_ned_frd.transpose() * Eigen::Vector3d(fn, fe, p_.mag_down_gauss);
+      f = h.specific_force_frd(p_.lever_arm_frd, p_.gravity_mps2, k);
+      w = k.rate_frd;
     }
     for (int i = 0; i < 3; ++i) d.mag_gauss[i] = mag[i] + rng_.normal(p_.mag_sigma_gauss);
-    const Eigen::Vector3d f = true_accel_frd(h);
-    const Eigen::Vector3d w = true_gyro_frd(h);
     for (int i = 0; i < 3; ++i) d.accel_mps2[i] = f[i] + accel_bias_frd_[i] + rng_.normal(p_.accel_sigma_mps2);
     for (int i = 0; i < 3; ++i) d.gyro_rps[i] = w[i] + gyro_bias_frd_[i] + rng_.normal(p_.gyro_sigma_rps);
     return d;
