@@ -113,7 +113,7 @@ template <class Engine> class ScoredReplay {
 
  private:
   void score(const NavState& s) {
-    const sim::HullState tr = truth_.at(s.t);
+    const sim::HullState tr = truth_.at(s.t, false);  // position, velocity, heading
     const Eigen::Vector2d en = plane_.to_en(s.lat_deg, s.lon_deg);  // the truth's plane, via lat/lon
     const Eigen::Vector2d e = en - tr.track.pos_en;
     const double pos_err = e.norm();
@@ -183,7 +183,7 @@ inline RunResult run_scenario(const sim::Scenario& scenario, const RunOptions& o
       r.raw_vel.add_sq(e * e);
     } else if (const auto* h = std::get_if<CompassHeading>(&s)) {
       const double true_deg = true_heading_deg(*h, opt.engine.compass.magnetic_variation_deg);
-      const double e = detail::heading_diff_deg(true_deg, truth.at(h->t).heading_deg());
+      const double e = detail::heading_diff_deg(true_deg, truth.at(h->t, false).heading_deg());
       r.raw_hdg.add_sq(e * e);
       r.raw_hdg_t.add_sq(h->t, e * e);
       if (opt.keep_tracks) r.raw_compass.push_back({h->t, true_deg, e});

@@ -194,8 +194,10 @@ class HullMotion {
     ddc = 2.0 * ds * dd * du - s * dd * dd * u;
   }
 
-  /// The hull at time t (clamped to the run, as the trajectory is).
-  HullState at(double t) const {
+  /// The hull at time t (clamped to the run, as the trajectory is). Without `attitude`, only the
+  /// track, current and heading (roll, pitch and heave left at zero, `level` as it is): what the
+  /// compass without heeling error, GPS without lever arm and the scoring need, at less cost.
+  HullState at(double t, bool attitude = true) const {
     HullState h;
     h.track = traj_.at(t);
     const TruthState& s = h.track;
@@ -234,7 +236,7 @@ class HullMotion {
       h.accel_forward_mps2 = c2 * ag.x() + s2 * ag.y();
       h.accel_left_mps2 = -s2 * ag.x() + c2 * ag.y();
     }
-    if (level_) return h;
+    if (level_ || !attitude) return h;
 
     // Trim: k |v_w|, with |v_w|' = v.a / |v| and |v_w|'' = (a.a + v.a') / |v| - (v.a)^2 / |v|^3.
     double roll = 0.0, droll = 0.0, ddroll = 0.0, pitch = 0.0, dpitch = 0.0, ddpitch = 0.0;

@@ -193,7 +193,7 @@ class Simulator {
         last_imu_t = t_imu;
         ++k;
       } else if (t_cmp <= t_gps) {
-        CompassMeasurement m = compass.measure(hull_.at(t_cmp), t_cmp - last_cmp_t);
+        CompassMeasurement m = compass.measure(hull_.at(t_cmp, cfg_.compass.heeling_residual != 0.0), t_cmp - last_cmp_t);
         last_cmp_t = t_cmp;
         if (next_compass_jump < compass_jumps.size() && compass_jumps[next_compass_jump].t_s <= t_cmp + eps) {
           const auto& jmp = compass_jumps[next_compass_jump++];
@@ -265,7 +265,7 @@ class Simulator {
   template <class Emit>
   void gps_epoch(double t_fix, double t_rx, double dt, GpsModel& gps, nmea::SentenceWriter& w,
                  const std::vector<GpsJump>& jumps, std::size_t& next_jump, SimStats& st, Emit& emit) const {
-    GpsMeasurement m = gps.measure(hull_.at(t_fix), dt);  // always drawn: noise stays aligned
+    GpsMeasurement m = gps.measure(hull_.at(t_fix, !cfg_.gps.antenna_lever_arm_frd.isZero(0.0)), dt);  // always drawn: noise stays aligned
     bool jumped = false;
     double jump_m = 0.0;
     if (next_jump < jumps.size() && jumps[next_jump].t_s <= t_fix + 1e-9) {
