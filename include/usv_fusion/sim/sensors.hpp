@@ -268,18 +268,6 @@ class ImuModel {
   }
   static Eigen::Vector3d ideal_gyro_frd(const HullState& h) { return {0.0, 0.0, -h.yaw_rate_rps}; }
 
-  /// What the device measures at its mounting point (ImuParams::lever_arm_frd): specific force
-  /// and angular rate in FRD, no noise, no bias. The level path (no attitude, no lever arm) is
-  /// the planar formula above, term for term.
-  Eigen::Vector3d true_accel_frd(const HullState& h) const {
-    if (h.level && p_.lever_arm_frd.isZero(0.0)) return ideal_accel_frd(h, p_.gravity_mps2);
-    return h.specific_force_frd(p_.lever_arm_frd, p_.gravity_mps2);
-  }
-  Eigen::Vector3d true_gyro_frd(const HullState& h) const {
-    if (h.level) return ideal_gyro_frd(h);
-    return h.body_rate_frd();
-  }
-
   /// One sample; dt is the time since the previous one (drives the bias walk and attitude error).
   nmea::VnymrData measure(const HullState& h, double dt) {
     if (dt > 0.0 && (p_.accel_bias_walk > 0.0 || p_.gyro_bias_walk > 0.0)) {
@@ -302,6 +290,7 @@ class ImuModel {
     // Earth field in NED with declination D = variation, in the body.
     const double dec = deg2rad(variation_deg_), psi = deg2rad(hdg_true);
     const double fn = p_.mag_horizontal_gauss * std::cos(dec), fe = p_.mag_horizontal_gauss * std::sin(dec);
+    // What the device measures at its mounting point (lever_arm_frd), before noise and bias.
     Eigen::Vector3d mag, f, w;
     if (h.level && p_.lever_arm_frd.isZero(0.0)) {  // the planar formulas, term for term
       mag = Eigen::Vector3d(fn * std::cos(psi) + fe * std::sin(psi), -fn * std::sin(psi) + fe * std::cos(psi), p_.mag_down_gauss);
