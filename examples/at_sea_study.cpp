@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/config_yaml.hpp"
+#include "usv_fusion/engine/config_yaml.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
