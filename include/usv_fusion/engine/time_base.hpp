@@ -1,9 +1,9 @@
 #pragma once
 // TimeBase: the engine's one clock (receive time, DESIGN.md Conventions) and the decision for each
 // sample's time. One bad timestamp must not redefine time: a sample far from the engine's time is
-// a suspected jump and is dropped until timing.jump_confirm_samples samples agree with it (or a GPS
-// fix's UTC advanced as much as its receive time did); only then is it a new time base, a gap or a
-// bridged jump.
+// a suspected jump and is dropped until timing.jump_confirm_samples samples agree with it; only then
+// is it a new time base, a gap or a bridged jump. A forward jump short of a gap is also confirmed by
+// a GPS fix whose UTC advanced as much as its receive time did.
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -67,7 +67,9 @@ class TimeBase {
   };
 
   bool confirmed(double t, double dt, std::optional<double> utc_s) {
-    if (utc_s && last_fix_) {  // the receiver's clock moved as far as the receive time did
+    // A forward jump the engine can bridge: the receiver's clock moving as far as the receive time
+    // did confirms it. A gap or a new base re-initialises, so it always needs agreeing samples.
+    if (utc_s && last_fix_ && dt > 0.0 && dt <= c_.max_gap_s) {
       double dutc = std::remainder(*utc_s - last_fix_->utc_s, 86400.0);
       if (dt > 43200.0) dutc += 86400.0 * std::round((dt - dutc) / 86400.0);  // whole days of silence
       if (std::abs(dutc - (t - last_fix_->t)) < kUtcAgreementS) return true;
