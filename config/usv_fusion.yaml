@@ -8,7 +8,7 @@ datum:
   lon_deg: 0.0                           # configured ENU origin, longitude; [-180, 180]
   alt_m: 0.0                             # height of the ENU plane above the ellipsoid; [-1000, 10000]
 gps:
-  std_m_at_hdop1: 2.5                    # autonomous fix: 1-sigma per axis at HDOP 1; (0, 100]
+  std_m_at_hdop1: 1.5                    # autonomous fix: 1-sigma per axis at HDOP 1; (0, 100]
   min_std_m: 0.5                         # autonomous fix: floor of the 1-sigma; (0, 100]
   dgps_factor: 0.5                       # DGPS/PPS: std = factor * autonomous std; (0, 1]
   dgps_min_std_m: 0.25                   # DGPS/PPS: floor; (0, 100]
@@ -23,8 +23,10 @@ gps:
   timeout_s: 3.0                         # no usable fix for longer: dead reckoning; (0, 3600]
   same_epoch_s: 0.02                     # without UTC: one type's sentences this close are one epoch; [0, 1]
   prefer_window_s: 2.5                   # GGA over RMC/GLL, RMC over VTG while it flows; [0, 60]
-  latency_s: 0.0                         # receive time minus measurement time of a fix; [0, 1]
+  latency_s: 0.2                         # receive time minus measurement time of a fix; [0, 1]
   align_utc: true                        # one measurement time per UTC epoch
+  error_std_m: 1.25                      # time-correlated fix error, 1-sigma per axis; (0, 100]
+  error_tau_s: 120.0                     # its correlation time; (0, 1e5]
   use_velocity: true                     # RMC/VTG speed and course as a measurement
   velocity_std_mps: 0.15                 # velocity 1-sigma per axis; (0, 100]
   min_speed_for_course_mps: 0.3          # below: course meaningless; [0, 100]
@@ -38,7 +40,7 @@ imu:
   timeout_s: 0.5                         # an IMU reading is held at most this long; (0, 5]
   accel_psd_without_imu: 0.05            # acceleration PSD while the IMU is missing; (0, 1e3]
   yaw_rate_psd_without_imu: 1e-3         # yaw-rate PSD while the IMU is missing; (0, 1e3]
-  accel_bias_psd: 1e-7                   # accelerometer bias random walk [m^2/s^5]; (0, 1]
+  accel_bias_psd: 1e-4                   # accelerometer bias random walk [m^2/s^5]; (0, 1]
   yaw_rate_bias_psd: 1e-10               # yaw-rate bias random walk [rad^2/s^3]; (0, 1]
   max_accel_mps2: 50.0                   # specific force beyond this: corrupt; (0, 1e4]
   max_rate_rps: 10.0                     # angular rate beyond this: corrupt; (0, 1e3]

@@ -8,6 +8,7 @@
 #include "engine_test_util.hpp"
 #include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/engine.hpp"
+#include "usv_fusion/engine/config_presets.hpp"
 
 using namespace usv_fusion;
 using usv_fusion::testing::LineScenario;
@@ -27,8 +28,9 @@ double heading_error_deg(const NavState& s, const LineScenario& sc) {
   return std::abs(rad2deg(wrap_pi(deg2rad(s.heading_deg - sc.heading_deg))));
 }
 
+// The line scenario's sensors are the paper's (white GPS noise, no latency).
 EngineConfig datum_config(const LineScenario& sc) {
-  EngineConfig c;
+  EngineConfig c = paper_conditions();
   c.datum.use_configured = true;
   c.datum.lat_deg = sc.lat0;
   c.datum.lon_deg = sc.lon0;
@@ -63,7 +65,7 @@ TEST(Engine, NotInitialisedUntilConfirmedPositionAndHeading) {
 
 TEST(Engine, OriginIsTheFirstConfirmedFixWithoutDatum) {
   LineScenario sc;
-  FusionEngine e;  // no datum configured
+  FusionEngine e(paper_conditions());  // no datum configured
   GpsFix bad = fix_at(sc, 0.0);
   bad.quality = FixQuality::invalid;
   e.push(bad);
@@ -359,6 +361,7 @@ TEST(Engine, StateAtPredictsWithoutChangingTheEngine) {
 }
 
 TEST(Engine, RejectsAnInvalidConfiguration) {
+  EXPECT_NO_THROW(FusionEngine{});
   EngineConfig c;
   c.gate.probability = 1.5;
   EXPECT_THROW(FusionEngine{c}, std::invalid_argument);

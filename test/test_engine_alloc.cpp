@@ -7,6 +7,7 @@
 
 #include "engine_test_util.hpp"
 #include "usv_fusion/engine.hpp"
+#include "usv_fusion/engine/config_presets.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -43,7 +44,7 @@ TEST(EngineAllocation, SteadyStateAllocatesNothing) {
   off.t = 120.6;
   off.lat_deg = near.lat_deg;
   off.lon_deg = near.lon_deg;
-  FusionEngine e;
+  FusionEngine e(paper_conditions());  // the line scenario has the paper's sensors
   for (const auto& s : warmup) e.push(s);
   ASSERT_TRUE(e.initialised());
 

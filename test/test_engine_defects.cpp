@@ -8,6 +8,7 @@
 
 #include "engine_test_util.hpp"
 #include "usv_fusion/engine.hpp"
+#include "usv_fusion/engine/config_presets.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/nmea/sentence_writer.hpp"
 
@@ -21,8 +22,9 @@ template <class E> void feed(E& e, const std::vector<SensorSample>& s) {
   for (const auto& x : s) e.push(x);
 }
 
+// The line scenario's sensors are the paper's (white GPS noise, no latency).
 EngineConfig datum_config(const LineScenario& sc) {
-  EngineConfig c;
+  EngineConfig c = paper_conditions();
   c.datum.use_configured = true;
   c.datum.lat_deg = sc.lat0;
   c.datum.lon_deg = sc.lon0;

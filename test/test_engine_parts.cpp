@@ -89,6 +89,19 @@ TEST(TimeBase, AFixsUtcConfirmsAJumpAtOnce) {
   EXPECT_EQ(tb.decide(20.0, 3600.0), TimeDecision::suspect);  // the receiver's clock disagrees
 }
 
+TEST(TimeBase, UtcNeverConfirmsAGapOnItsOwn) {
+  TimingConfig c;
+  TimeBase tb(c);
+  tb.decide(10.0);
+  tb.commit(10.0);
+  tb.note_fix_utc(10.0, 1000.0);
+  // 1000 s later by both clocks: beyond max_gap_s the engine re-initialises, so one fix (whose
+  // receive time may be the corrupt one) is not enough; agreeing samples must confirm it.
+  EXPECT_EQ(tb.decide(1010.0, 2000.0), TimeDecision::suspect);
+  EXPECT_EQ(tb.decide(1010.02), TimeDecision::suspect);
+  EXPECT_EQ(tb.decide(1010.04), TimeDecision::gap);
+}
+
 // ---- Propagator ----
 TEST(Propagator, HeldReadingDrivesOnlyUntilTheImuTimeout) {
   EngineConfig c;
@@ -118,7 +131,7 @@ TEST(Propagator, BoundedPathTakesAtMostTwoStepsAndAgrees) {
   ASSERT_TRUE(p.predict(a, 0.0, 1.5));
   ASSERT_TRUE(p.predict_bounded(b, 0.0, 1.5));
   EXPECT_NEAR(a.state()[Model::PX], b.state()[Model::PX], 1e-6);  // straight line: nearly step-independent
-  EXPECT_NEAR(a.covariance()(0, 0), b.covariance()(0, 0), 1e-6);
+  EXPECT_NEAR(a.covariance()(0, 0), b.covariance()(0, 0), 1e-5 * a.covariance()(0, 0));
 }
 
 TEST(Propagator, IntervalInputIsTheTrapezoid) {
@@ -212,9 +225,9 @@ TEST(GpsPolicy, NoiseAndFloorPerQualityClass) {
   GpsFix f;
   f.hdop = 1.0;
   f.quality = FixQuality::gps;
-  EXPECT_DOUBLE_EQ(p.std_en(f).x(), 2.5);
+  EXPECT_DOUBLE_EQ(p.std_en(f).x(), g.std_m_at_hdop1);
   f.quality = FixQuality::dgps;
-  EXPECT_DOUBLE_EQ(p.std_en(f).x(), 1.25);
+  EXPECT_DOUBLE_EQ(p.std_en(f).x(), g.dgps_factor * g.std_m_at_hdop1);
   f.quality = FixQuality::rtk_float;
   EXPECT_DOUBLE_EQ(p.std_en(f).x(), g.rtk_float_std_m);
   f.quality = FixQuality::rtk_fixed;

@@ -1,6 +1,10 @@
 #pragma once
-// FusionEngine configuration: one struct, defaults for a consumer GPS (~2.5 m per axis at
-// HDOP 1), a marine electronic compass (~1.5 deg) and a VN-100-class MEMS IMU on a small boat.
+// FusionEngine configuration: one struct. The defaults (the "embedded defaults") are for the sensors
+// a small USV carries at sea: a consumer GPS whose error is mostly time-correlated (1.5 m white
+// per axis at HDOP 1 plus a 1.25 m Gauss-Markov part over ~2 min) and received ~0.2 s after its
+// epoch, a marine electronic compass (~1.5 deg) and a VN-100-class MEMS IMU whose own attitude
+// (used to level it) wanders by a few tenths of a degree. engine/config_presets.hpp has the
+// paper's Section V sensors (white GPS noise, no latency) as paper_conditions().
 // Every field is listed once, with its range, in engine/config_schema.hpp; the YAML loader,
 // the validation and the ROS node's parameters all read that list, so the names agree.
 
@@ -16,7 +20,7 @@ struct DatumConfig {
 /// Position noise per fix-quality class: std = a model value, never below the class's floor
 /// (GST-reported noise is floored by the same class floor).
 struct GpsConfig {
-  double std_m_at_hdop1 = 2.5;      // autonomous fix: 1-sigma per horizontal axis at HDOP 1 (scales with HDOP)
+  double std_m_at_hdop1 = 1.5;      // autonomous fix: white 1-sigma per horizontal axis at HDOP 1 (scales with HDOP)
   double min_std_m = 0.5;           // autonomous floor
   double dgps_factor = 0.5;         // DGPS/PPS: std = factor * autonomous std
   double dgps_min_std_m = 0.25;     // DGPS/PPS floor
@@ -31,7 +35,9 @@ struct GpsConfig {
   double timeout_s = 3.0;           // no usable fix for longer: dead reckoning flagged
   double same_epoch_s = 0.02;       // without UTC: two sentences of one type this close in receive time are one epoch
   double prefer_window_s = 2.5;     // GGA preferred over RMC/GLL, RMC over VTG, while it flows within this
-  double latency_s = 0.0;           // receive time minus measurement time of a fix (its constant part)
+  double latency_s = 0.2;           // receive time minus measurement time of a fix (its constant part)
+  double error_std_m = 1.25;        // time-correlated part of the fix error, 1-sigma per axis (error-state models)
+  double error_tau_s = 120.0;       // its correlation time
   bool align_utc = true;            // sentences of one UTC epoch share one measurement time (measurement_time.hpp)
   bool use_velocity = true;         // RMC/VTG speed and course as a velocity measurement
   double velocity_std_mps = 0.15;   // 1-sigma per axis
@@ -50,7 +56,7 @@ struct ImuConfig {
   double timeout_s = 0.5;      // an IMU reading is held at most this long; then the no-IMU model
   double accel_psd_without_imu = 0.05;    // used while the IMU is missing (manoeuvres unknown)
   double yaw_rate_psd_without_imu = 1e-3;
-  double accel_bias_psd = 1e-7;      // random walk of the accelerometer bias [m^2/s^5]
+  double accel_bias_psd = 1e-4;      // random walk of the accelerometer bias, incl. the levelling attitude's wander [m^2/s^5]
   double yaw_rate_bias_psd = 1e-10;  // random walk of the yaw-rate bias [rad^2/s^3]
   double max_accel_mps2 = 50.0;  // a specific-force magnitude beyond this is corrupt (rejected)
   double max_rate_rps = 10.0;    // an angular-rate magnitude beyond this is corrupt (rejected)

@@ -74,6 +74,8 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
     c.gps.prefer_window_s);
   v(KeyInfo{"gps", "latency_s", closed(0, 1), "receive time minus measurement time of a fix"}, c.gps.latency_s);
   v(KeyInfo{"gps", "align_utc", {}, "one measurement time per UTC epoch"}, c.gps.align_utc);
+  v(KeyInfo{"gps", "error_std_m", positive(100), "time-correlated fix error, 1-sigma per axis"}, c.gps.error_std_m);
+  v(KeyInfo{"gps", "error_tau_s", positive(1e5), "its correlation time"}, c.gps.error_tau_s);
   v(KeyInfo{"gps", "use_velocity", {}, "RMC/VTG speed and course as a measurement"}, c.gps.use_velocity);
   v(KeyInfo{"gps", "velocity_std_mps", positive(100), "velocity 1-sigma per axis"}, c.gps.velocity_std_mps);
   v(KeyInfo{"gps", "min_speed_for_course_mps", closed(0, 100), "below: course meaningless"},

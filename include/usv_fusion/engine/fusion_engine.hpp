@@ -38,6 +38,7 @@
 #include "usv_fusion/geodesy.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
+#include "usv_fusion/models/usv_gps_error_model.hpp"
 #include "usv_fusion/models/usv_model.hpp"
 #include "usv_fusion/nav_state.hpp"
 #include "usv_fusion/samples.hpp"
@@ -70,6 +71,7 @@ template <class Filter> class BasicFusionEngine {
       : cfg_(checked(config)), filter_(detail::make_filter<Filter>(cfg_)), time_(cfg_.timing), propagator_(cfg_),
         leveller_(cfg_.imu), gps_(cfg_.gps, cfg_.plausibility), compass_(cfg_.compass), init_(cfg_),
         gps_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
+        rtk_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
         vel_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_accel_mps2),
         heading_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections,
                          deg2rad(cfg_.plausibility.max_turn_rate_dps)),
@@ -116,7 +118,8 @@ template <class Filter> class BasicFusionEngine {
   }
 
  private:
-  using PositionChannel = GatedChannel<GpsPosition<double, Model>>;
+  using PositionChannel = GatedChannel<GpsPositionOf<Model>>;   // a fix with the receiver's correlated error
+  using RtkPositionChannel = GatedChannel<GpsPosition<double, Model>>;  // RTK: carrier phase, not that error
   using VelocityChannel = GatedChannel<GpsVelocityEnu<double, Model>>;
   using HeadingChannel = GatedChannel<CompassYaw<double, Model>>;
   using Past = History<Filter, Model>;
@@ -180,10 +183,13 @@ template <class Filter> class BasicFusionEngine {
     const Eigen::Vector2d z = plane_->to_en(s.lat_deg, s.lon_deg);
     if (gps_.implausible(s.t, z, sd)) return SampleOutcome::gps_implausible;
     const Eigen::Matrix2d R = sd.cwiseAbs2().asDiagonal();
-    const double used_before = last_gps_used_t_;
-    const SampleOutcome o = measure(gps_channel_, Kind::position, measurement_time_.of(s.t, s.utc_s), z, R,
-                                    last_gps_used_t_, SampleOutcome::gps_used, SampleOutcome::gps_gated,
-                                    counters_.gps_resets);
+    const double used_before = last_gps_used_t_, t_meas = measurement_time_.of(s.t, s.utc_s);
+    const bool rtk = s.quality == FixQuality::rtk_fixed || s.quality == FixQuality::rtk_float;
+    const SampleOutcome o =
+        rtk ? measure(rtk_channel_, Kind::rtk_position, t_meas, z, R, last_gps_used_t_, SampleOutcome::gps_used,
+                      SampleOutcome::gps_gated, counters_.gps_resets)
+            : measure(gps_channel_, Kind::position, t_meas, z, R, last_gps_used_t_, SampleOutcome::gps_used,
+                      SampleOutcome::gps_gated, counters_.gps_resets);
     if (last_gps_used_t_ != used_before) gps_.note_position(s.t, z, sd);
     return o;
   }
@@ -299,7 +305,12 @@ template <class Filter> class BasicFusionEngine {
   }
 
   static Kind reset_kind(Kind k) {
-    return k == Kind::position ? Kind::position_reset : k == Kind::velocity ? Kind::velocity_reset : Kind::heading_reset;
+    switch (k) {
+      case Kind::position: return Kind::position_reset;
+      case Kind::rtk_position: return Kind::rtk_position_reset;
+      case Kind::velocity: return Kind::velocity_reset;
+      default: return Kind::heading_reset;
+    }
   }
   template <class Vec, class Cov> static typename Past::Event event(Kind kind, const Vec& z, const Cov& R) {
     typename Past::Event e;
@@ -325,6 +336,7 @@ template <class Filter> class BasicFusionEngine {
     last_compass_used_t_ = init_.yaw_time();
     gps_.note_position(init_.fix_time(), x.template head<2>(), P.template topLeftCorner<2, 2>().diagonal().cwiseSqrt());
     gps_channel_.clear();
+    rtk_channel_.clear();
     vel_channel_.clear();
     heading_channel_.clear();
     history_.clear();
@@ -367,6 +379,7 @@ template <class Filter> class BasicFusionEngine {
   CompassPolicy compass_;
   Initialiser<Model> init_;
   PositionChannel gps_channel_;
+  RtkPositionChannel rtk_channel_;
   VelocityChannel vel_channel_;
   HeadingChannel heading_channel_;
   MeasurementTime measurement_time_;
@@ -380,8 +393,11 @@ template <class Filter> class BasicFusionEngine {
   double last_compass_used_t_ = -std::numeric_limits<double>::infinity();
 };
 
-/// The product's engine: the paper's UKF on the paper's model with the IMU biases estimated.
-using FusionEngine = BasicFusionEngine<Ukf<UsvBiasModel<double>>>;
+/// The product's engine: the paper's UKF on the paper's model with the IMU biases and the GPS
+/// receiver's correlated error estimated (UsvGpsErrorModel, 10 states).
+using FusionEngine = BasicFusionEngine<Ukf<UsvGpsErrorModel<double>>>;
+/// The paper's model with the IMU biases only (8 states): the model before the GPS error states.
+using BiasFusionEngine = BasicFusionEngine<Ukf<UsvBiasModel<double>>>;
 /// The paper's filter exactly: UKF on the 5-state model of eq. 2 and 4.
 using PaperFusionEngine = BasicFusionEngine<Ukf<UsvModel<double>>>;
 

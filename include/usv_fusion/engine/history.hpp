@@ -28,7 +28,10 @@ template <class Filter, class Model> class History {
  public:
   using Input = typename Model::Input;
   using Prop = Propagator<Model>;
-  enum class Kind : std::uint8_t { imu, position, velocity, heading, position_reset, velocity_reset, heading_reset };
+  enum class Kind : std::uint8_t {
+    imu, position, rtk_position, velocity, heading,
+    position_reset, rtk_position_reset, velocity_reset, heading_reset
+  };
   struct Event {
     double t = 0.0;
     Kind kind = Kind::imu;
@@ -108,7 +111,8 @@ template <class Filter, class Model> class History {
     Filter filter;
     Prop prop;
   };
-  using Position = GpsPosition<double, Model>;
+  using Position = GpsPositionOf<Model>;
+  using RtkPosition = GpsPosition<double, Model>;
   using Velocity = GpsVelocityEnu<double, Model>;
   using Heading = CompassYaw<double, Model>;
 
@@ -124,11 +128,13 @@ template <class Filter, class Model> class History {
         take_snapshot(e.t, f, p, base_ + i + 1);  // (no trimming here: the replay walks the event indices)
         return true;
       case Kind::position: return f.template update<Position>(e.z, e.R).status != FilterStatus::fault_not_pd;
+      case Kind::rtk_position: return f.template update<RtkPosition>(e.z, e.R).status != FilterStatus::fault_not_pd;
       case Kind::velocity: return f.template update<Velocity>(e.z, e.R).status != FilterStatus::fault_not_pd;
       case Kind::heading:
         return f.template update<Heading>(typename Heading::Vector(e.z[0]), typename Heading::Cov(e.R(0, 0))).status !=
                FilterStatus::fault_not_pd;
       case Kind::position_reset: return reset_measured_states<Position>(f, e.z, e.R);
+      case Kind::rtk_position_reset: return reset_measured_states<RtkPosition>(f, e.z, e.R);
       case Kind::velocity_reset: return reset_measured_states<Velocity>(f, e.z, e.R);
       case Kind::heading_reset:
         return reset_measured_states<Heading>(f, typename Heading::Vector(e.z[0]), typename Heading::Cov(e.R(0, 0)));

@@ -71,6 +71,14 @@ template <class Model> class Initialiser {
     if (vel_recent) x.template segment<2>(Model::VX) = vel_->v;
     P(Model::VX, Model::VX) = P(Model::VY, Model::VY) = vsd * vsd;
     P(Model::THETA, Model::THETA) = yaw_sd * yaw_sd;
+    if constexpr (Model::kHasGpsError) {  // the fix is p + g: p = z, g = 0, correlated (Var p = R + s^2)
+      const double s2 = c_.gps.error_std_m * c_.gps.error_std_m;
+      for (int a = 0; a < 2; ++a) {
+        P(Model::PX + a, Model::PX + a) += s2;
+        P(Model::GE + a, Model::GE + a) = s2;
+        P(Model::PX + a, Model::GE + a) = P(Model::GE + a, Model::PX + a) = -s2;
+      }
+    }
     if constexpr (Model::kHasImuBias) {
       const double ab = c_.init.accel_bias_std_mps2, wb = c_.init.yaw_rate_bias_std_rps;
       P(Model::BAX, Model::BAX) = P(Model::BAY, Model::BAY) = ab * ab;

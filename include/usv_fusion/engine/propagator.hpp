@@ -25,9 +25,10 @@ template <class Model> class Propagator {
   Propagator() : Propagator(EngineConfig{}) {}
   explicit Propagator(const EngineConfig& c)
       : step_(c.timing.max_predict_step_s), timeout_(c.imu.timeout_s),
-        with_imu_{c.imu.accel_psd, c.imu.yaw_rate_psd, c.imu.accel_bias_psd, c.imu.yaw_rate_bias_psd},
+        with_imu_{c.imu.accel_psd, c.imu.yaw_rate_psd, c.imu.accel_bias_psd, c.imu.yaw_rate_bias_psd,
+                  c.gps.error_std_m, c.gps.error_tau_s},
         without_imu_{c.imu.accel_psd_without_imu, c.imu.yaw_rate_psd_without_imu, c.imu.accel_bias_psd,
-                     c.imu.yaw_rate_bias_psd} {}
+                     c.imu.yaw_rate_bias_psd, c.gps.error_std_m, c.gps.error_tau_s} {}
 
   /// True while the held IMU reading may drive the model at time t.
   bool fresh(double t) const { return have_ && t - last_t_ <= timeout_; }
@@ -62,8 +63,9 @@ template <class Model> class Propagator {
       const int n = std::max(1, static_cast<int>(std::ceil(span / step_ - 1e-9)));
       const double h = span / n;
       const StateCov Q = Model::process_noise(h, with_imu_);
+      const Input ui = with_decay(u, h);
       for (int i = 0; i < n; ++i)
-        if (f.predict(h, u, Q) != FilterStatus::ok) return false;
+        if (f.predict(h, ui, Q) != FilterStatus::ok) return false;
     }
     return predict_without_imu(f, t1 - t_held);
   }
@@ -71,8 +73,8 @@ template <class Model> class Propagator {
   /// The output path: the held part in one step, the rest in one step.
   template <class Filter> bool predict_bounded(Filter& f, double t0, double t1) const {
     const double t_held = held_until(t0, t1);
-    if (t_held > t0 &&
-        f.predict(t_held - t0, held_, Model::process_noise(t_held - t0, with_imu_)) != FilterStatus::ok)
+    if (t_held > t0 && f.predict(t_held - t0, with_decay(held_, t_held - t0),
+                                 Model::process_noise(t_held - t0, with_imu_)) != FilterStatus::ok)
       return false;
     return predict_without_imu(f, t1 - t_held);
   }
@@ -86,8 +88,14 @@ template <class Model> class Propagator {
 
   template <class Filter> bool predict_without_imu(Filter& f, double dt) const {
     if (!(dt > 0.0)) return true;
-    return f.predict(dt, Model::zero_motion_input(f.state()), Model::process_noise(dt, without_imu_)) ==
+    return f.predict(dt, with_decay(Model::zero_motion_input(f.state()), dt), Model::process_noise(dt, without_imu_)) ==
            FilterStatus::ok;
+  }
+
+  /// u with the decay of Gauss-Markov error states over dt (models without them ignore it).
+  Input with_decay(Input u, double dt) const {
+    if constexpr (Model::kHasGpsError) u.gps_error_decay = std::exp(-dt / with_imu_.gps_error_tau_s);
+    return u;
   }
 
   double step_, timeout_;

@@ -14,25 +14,26 @@
 
 #include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/engine.hpp"
+#include "usv_fusion/engine/config_presets.hpp"
 #include "usv_fusion/eval/metrics.hpp"
 #include "usv_fusion/replay.hpp"
 #include "usv_fusion/sim/simulator.hpp"
 
 namespace usv_fusion::eval {
 
-using UkfEngine = FusionEngine;                                // the product: UKF, bias-estimating model
-using EkfEngine = BasicFusionEngine<Ekf<UsvBiasModel<double>>>;  // the same model templates, EKF
+using UkfEngine = FusionEngine;                                    // the product: UKF, biases and GPS error states
+using EkfEngine = BasicFusionEngine<Ekf<UsvGpsErrorModel<double>>>;  // the same model templates, EKF
 using PaperEngine = PaperFusionEngine;                         // the paper's 5-state UKF
 
 /// The paper's 5-state model has no bias states: its process noise must cover the IMU biases.
-inline EngineConfig paper_model_config(EngineConfig c = {}) {
+inline EngineConfig paper_model_config(EngineConfig c = paper_conditions()) {
   c.imu.accel_psd = 2.0e-3;
   c.imu.yaw_rate_psd = 2.0e-5;
   return c;
 }
 
 struct RunOptions {
-  EngineConfig engine;
+  EngineConfig engine = paper_conditions();  // the simulator's defaults are the paper's sensors (sim/sensors.hpp)
   EngineConfig paper_engine = paper_model_config();
   sim::SimConfig sim;
   double rate_hz = 10.0;      // fused output grid

@@ -5,7 +5,12 @@
 // returns a fault and leaves the state unchanged.
 //
 // Model: Scalar, kStateDim, State, StateCov, Input, f(x,u,dt), add(x,dx), residual(a,b),
-//        input_finite(u).
+//        input_finite(u); optional kLinearTail = k > 0 with tail_transition(u, dt) (the diagonal of
+//        Phi): the last k states evolve linearly, x_t' = Phi x_t, and enter f of no other state (e.g. the
+//        Gauss-Markov GPS error of UsvGpsErrorModel). predict() then takes sigma points of the
+//        other n - k states only (the "marginalised" UKF): the head's mean and covariance are those
+//        of an (n - k)-state UKF, the tail's are exact, and the head-tail covariance is carried by
+//        the head's statistical linearisation A = C P_hh^-1. Cost: an (n - k)-state predict.
 // Meas:  kDim, State, Vector, Cov, h(x), residual(a,b), add(z,dz); optional kLinear + H().
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -20,6 +25,12 @@
 
 namespace usv_fusion {
 
+namespace detail {
+template <class Model, class = void> struct linear_tail : std::integral_constant<int, 0> {};
+template <class Model>
+struct linear_tail<Model, std::void_t<decltype(Model::kLinearTail)>> : std::integral_constant<int, Model::kLinearTail> {};
+}  // namespace detail
+
 template <class Model> class Ukf {
  public:
   using Scalar = typename Model::Scalar;
@@ -31,9 +42,13 @@ template <class Model> class Ukf {
   using Params = UkfParams<Scalar>;
   using Weights = MerweWeights<Scalar, kN>;
   using SigmaMatrix = Eigen::Matrix<Scalar, kN, kNumSigmas>;
+  static constexpr int kTail = detail::linear_tail<Model>::value;  // linear tail states (see above)
+  static constexpr int kHead = kN - kTail;
+  using HeadWeights = MerweWeights<Scalar, kHead>;
 
   /// Throws std::invalid_argument for invalid parameters (see MerweWeights::make).
-  explicit Ukf(Params params = {}) : params_(params), w_(Weights::make(params)) {
+  explicit Ukf(Params params = {})
+      : params_(params), w_(Weights::make(params)), wh_(HeadWeights::make(params)) {
     x_.setZero();
     P_.setIdentity();
     L_.setIdentity();
@@ -59,6 +74,7 @@ template <class Model> class Ukf {
     if (!std::isfinite(dt) || !Q.allFinite() || !Model::input_finite(u)) return FilterStatus::fault_non_finite;
     if (dt < Scalar(0)) return FilterStatus::bad_input;
     if (!factor_ok_) return FilterStatus::fault_not_pd;
+    if constexpr (kTail > 0) return predict_marginal(dt, u, Q);
     SigmaMatrix X;
     merwe_sigma_points<Model>(x_, L_, w_.gamma, X);                // eqs. 6-8
     for (int i = 0; i < kNumSigmas; ++i) X.col(i) = Model::f(State(X.col(i)), u, dt);  // eq. 9
@@ -130,6 +146,50 @@ template <class Model> class Ukf {
   }
 
  private:
+  /// predict() with a linear tail (see the file comment): eqs. 6-11 on the head's sigma points.
+  FilterStatus predict_marginal(Scalar dt, const Input& u, const StateCov& Q) {
+    constexpr int S = 2 * kHead + 1;
+    Eigen::Matrix<Scalar, kN, S> X;
+    X.col(0) = x_;
+    for (int k = 0; k < kHead; ++k) {  // eqs. 6-8: the head's factor is the top-left block of L
+      State d = State::Zero();
+      d.template head<kHead>() = wh_.gamma * L_.template block<kHead, kHead>(0, 0).col(k);
+      X.col(1 + k) = Model::add(x_, d);
+      X.col(1 + kHead + k) = Model::add(x_, -d);
+    }
+    for (int i = 0; i < S; ++i) X.col(i) = Model::f(State(X.col(i)), u, dt);  // eq. 9
+    const State m = sigma_mean<Model>(X, wh_.wm);                             // eq. 10
+    using HeadCov = Eigen::Matrix<Scalar, kHead, kHead>;
+    HeadCov Phh = Q.template topLeftCorner<kHead, kHead>();                   // eq. 11, head block
+    Eigen::Matrix<Scalar, kHead, kHead> D;  // columns wc gamma (Y+ - Y-): C = D L_hh', A = C P_hh^-1 = D L_hh^-1
+    for (int i = 0; i < S; ++i) {
+      const auto d = Model::residual(State(X.col(i)), m).template head<kHead>().eval();
+      Phh.noalias() += wh_.wc[i] * (d * d.transpose());
+    }
+    // Each point's residual from the mean, not the pair's own difference: with a heading spread over
+    // pi the pair's difference wraps (and flips A's sign), their residuals from m do not.
+    for (int k = 0; k < kHead; ++k)
+      D.col(k) = wh_.wc[1 + k] * wh_.gamma *
+                 (Model::residual(State(X.col(1 + k)), m) - Model::residual(State(X.col(1 + kHead + k)), m))
+                     .template head<kHead>();
+    // Head-tail block: A P_ht Phi' = D (L_hh^-1 P_ht) Phi', by forward substitution (small, fixed size).
+    Eigen::Matrix<Scalar, kHead, kTail> W = P_.template topRightCorner<kHead, kTail>();
+    for (int r = 0; r < kHead; ++r) {
+      for (int c = 0; c < r; ++c) W.row(r) -= L_(r, c) * W.row(c);
+      W.row(r) /= L_(r, r);
+    }
+    const auto phi = Model::tail_transition(u, dt);  // diagonal of Phi
+    StateCov P;
+    P.template topLeftCorner<kHead, kHead>() = Phh;
+    P.template topRightCorner<kHead, kTail>() =
+        (D * W) * phi.asDiagonal() + Q.template topRightCorner<kHead, kTail>();
+    P.template bottomLeftCorner<kTail, kHead>() = P.template topRightCorner<kHead, kTail>().transpose();
+    P.template bottomRightCorner<kTail, kTail>() =
+        phi.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi.asDiagonal() +
+        Q.template bottomRightCorner<kTail, kTail>();
+    return commit(m, P);
+  }
+
   template <class Meas> static constexpr void check_meas() {
     static_assert(std::is_same<typename Meas::State, State>::value, "measurement model is for another state");
   }
@@ -164,6 +224,7 @@ template <class Model> class Ukf {
 
   Params params_;
   Weights w_;
+  HeadWeights wh_;
   State x_;
   StateCov P_;
   StateCov L_;  // lower Cholesky factor of P_, valid when factor_ok_

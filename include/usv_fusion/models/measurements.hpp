@@ -11,6 +11,7 @@
 // Every model here selects components of the state, so one template implements them all; the
 // heading component (Model::THETA) is the only angle and is wrapped to (-pi, pi] in one place.
 #include <Eigen/Core>
+#include <type_traits>
 
 #include "usv_fusion/angles.hpp"
 #include "usv_fusion/models/usv_model.hpp"
@@ -65,5 +66,24 @@ struct GpsPositionYaw : detail::StateSelection<M, M::PX, M::PY, M::THETA> {};
 /// GPS ground velocity (from RMC/VTG speed and course) in ENU: z = [vx, vy]. Beyond the paper.
 template <typename Scalar, class M = UsvModel<Scalar>>
 struct GpsVelocityEnu : detail::StateSelection<M, M::VX, M::VY> {};
+
+/// GPS position of a model with GPS error states (UsvGpsErrorModel): z = [px + ge, py + gn].
+template <typename Scalar, class M>
+struct GpsPositionWithError : detail::StateSelection<M, M::PX, M::PY> {
+  using Base = detail::StateSelection<M, M::PX, M::PY>;
+  static typename Base::Vector h(const typename Base::State& x) {
+    return typename Base::Vector(x[M::PX] + x[M::GE], x[M::PY] + x[M::GN]);
+  }
+  static typename Base::Jacobian H() {
+    typename Base::Jacobian J = Base::H();
+    J(0, M::GE) = J(1, M::GN) = Scalar(1);
+    return J;
+  }
+  static typename Base::Jacobian jacobian(const typename Base::State&) { return H(); }
+};
+
+/// The GPS position measurement of a model: with its error states when the model has them.
+template <class M> using GpsPositionOf =
+    std::conditional_t<M::kHasGpsError, GpsPositionWithError<typename M::Scalar, M>, GpsPosition<typename M::Scalar, M>>;
 
 }  // namespace usv_fusion

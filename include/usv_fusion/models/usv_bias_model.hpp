@@ -18,13 +18,16 @@ template <typename Scalar_> struct UsvBiasModel {
   using Base = UsvModel<Scalar>;
   static constexpr int kStateDim = 8;
   static constexpr bool kHasImuBias = true;
+  static constexpr bool kHasGpsError = false;
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
   using Input = typename Base::Input;
 
   /// The bias-corrected input; no input (u.present false): no motion, and the biases do not act.
-  static Input corrected(const State& x, const Input& u) {
+  static Input corrected(const State& x, const Input& u) { return corrected_head(x, u); }
+  /// The same for any state that starts with this layout (UsvGpsErrorModel).
+  template <class V> static Input corrected_head(const V& x, const Input& u) {
     if (!u.present) return Input{0, 0, 0, false};
     return Input{u.ax - x[BAX], u.ay - x[BAY], u.yaw_rate - x[BW]};
   }

@@ -26,6 +26,7 @@ namespace usv_fusion {
 template <typename Scalar> struct ImuInput {
   Scalar ax = 0, ay = 0, yaw_rate = 0;
   bool present = true;  // false: no IMU reading (no motion input; bias states do not act)
+  Scalar gps_error_decay = 1;  // exp(-dt / tau) of a model's Gauss-Markov GPS error states (UsvGpsErrorModel)
 };
 
 /// White-noise densities of the process model (the bias entries are used by UsvBiasModel only).
@@ -34,6 +35,8 @@ template <typename Scalar> struct NoiseDensities {
   Scalar yaw_rate_psd = 0;       // [rad^2/s]
   Scalar accel_bias_psd = 0;     // accelerometer bias random walk [m^2/s^5]
   Scalar yaw_rate_bias_psd = 0;  // yaw-rate bias random walk [rad^2/s^3]
+  Scalar gps_error_std_m = 1;    // Gauss-Markov GPS error: steady-state 1-sigma per axis (UsvGpsErrorModel)
+  Scalar gps_error_tau_s = 120;  // and its time constant
 };
 
 /// eq. 1 at the interval's midpoint heading: theta_mid = theta + w dt / 2, a_n = R(theta_mid) a_b.
@@ -53,6 +56,7 @@ template <typename Scalar_> struct UsvModel {
   using Scalar = Scalar_;
   static constexpr int kStateDim = 5;  // eq. 2: [px, py, vx, vy, theta]
   static constexpr bool kHasImuBias = false;
+  static constexpr bool kHasGpsError = false;
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;

@@ -1,0 +1,65 @@
+#pragma once
+// UsvBiasModel with the GPS receiver's time-correlated position error as two more states:
+//   x = [px, py, vx, vy, theta, bax, bay, bw, ge, gn]
+// ge, gn: first-order Gauss-Markov error (east, north) of the receiver's fixes, time constant
+// tau and steady-state 1-sigma sigma: g(t+dt) = phi g(t) + w, phi = exp(-dt/tau),
+// Var(w) = sigma^2 (1 - phi^2). A fix measures p + g (GpsPositionWithError). Why: consumer
+// receivers' errors are correlated over minutes (multipath, ionosphere); a filter that takes them
+// for white noise is over-confident and follows them. With the error as a state, the velocity
+// aiding (whose errors are not correlated that way) separates part of it, and the covariance
+// tells the truth.
+#include <Eigen/Core>
+#include <cmath>
+
+#include "usv_fusion/models/usv_bias_model.hpp"
+
+namespace usv_fusion {
+
+template <typename Scalar_> struct UsvGpsErrorModel {
+  using Scalar = Scalar_;
+  using Kinematic = UsvBiasModel<Scalar>;
+  static constexpr int kStateDim = 10;
+  static constexpr bool kHasImuBias = true;
+  static constexpr bool kHasGpsError = true;
+  static constexpr int kLinearTail = 2;  // ge, gn: linear, and in f of no other state (filter/ukf.hpp)
+  enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7, GE = 8, GN = 9 };
+  using State = Eigen::Matrix<Scalar, kStateDim, 1>;
+  using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
+  using Input = typename Kinematic::Input;
+
+  /// eq. 4 with the bias-corrected input (UsvBiasModel), the GPS error decayed by u.gps_error_decay.
+  static State f(const State& x, const Input& u, Scalar dt) {
+    State y = x;
+    UsvModel<Scalar>::step_into(x, Kinematic::corrected_head(x, u), dt, y);
+    y[GE] = u.gps_error_decay * x[GE];
+    y[GN] = u.gps_error_decay * x[GN];
+    return y;
+  }
+
+  static StateCov process_noise(Scalar dt, const NoiseDensities<Scalar>& q) {
+    StateCov Q = StateCov::Zero();
+    Q.template topLeftCorner<8, 8>() = Kinematic::process_noise(dt, q);
+    const Scalar phi = std::exp(-dt / q.gps_error_tau_s);
+    Q(GE, GE) = Q(GN, GN) = q.gps_error_std_m * q.gps_error_std_m * (Scalar(1) - phi * phi);
+    return Q;
+  }
+
+  static Input zero_motion_input(const State& x) { return Kinematic::zero_motion_input(typename Kinematic::State(x.template head<8>())); }
+  static State add(const State& x, const State& dx) { return UsvModel<Scalar>::add_wrapped(x, dx); }
+  static State residual(const State& a, const State& b) { return UsvModel<Scalar>::residual_wrapped(a, b); }
+
+  /// The tail's transition (the diagonal of Phi): g' = phi g.
+  static Eigen::Matrix<Scalar, 2, 1> tail_transition(const Input& u, Scalar) {
+    return Eigen::Matrix<Scalar, 2, 1>::Constant(u.gps_error_decay);
+  }
+
+  static StateCov jacobian(const State& x, const Input& u, Scalar dt) {
+    StateCov F = StateCov::Identity();
+    F.template topLeftCorner<8, 8>() = Kinematic::jacobian(typename Kinematic::State(x.template head<8>()), u, dt);
+    F(GE, GE) = F(GN, GN) = u.gps_error_decay;
+    return F;
+  }
+  static bool input_finite(const Input& u) { return Kinematic::input_finite(u) && std::isfinite(u.gps_error_decay); }
+};
+
+}  // namespace usv_fusion
