@@ -1,0 +1,182 @@
+// io/ headers (issue 10, items 2, 6, 10): OutputFile replaces a file whole or not at all and
+// names the path and reason of every failure; same_regular_file sees through symlinks and hard
+// links; run_program passes arguments without a shell.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include "program_runner.hpp"
+#include "usv_fusion/io/output_file.hpp"
+#include "usv_fusion/io/run_program.hpp"
+
+namespace fs = std::filesystem;
+using namespace usv_fusion;
+using usv_fusion::test::ScratchDir;
+using usv_fusion::test::slurp;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const io::Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+/// Runs f in a child process; its exit status (or 128 + the signal that ended it).
+int in_child(const std::function<int()>& f) {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(f());
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+TEST(OutputFile, ThePathChangesOnlyAtCommit) {
+  ScratchDir d("of_commit");
+  const std::string p = (d / "out.csv").string();
+  { std::ofstream(p) << "old\n"; }
+  {
+    io::OutputFile f(p);
+    f.stream() << "new contents\n";
+    for (int i = 0; i < 100000; ++i) f.stream() << i << '\n';  // larger than the buffer
+    EXPECT_EQ(slurp(p), "old\n") << "changed before commit";
+    EXPECT_TRUE(fs::exists(p + ".tmp." + std::to_string(::getpid())));
+    f.commit();
+  }
+  const std::string text = slurp(p);
+  EXPECT_EQ(text.rfind("new contents\n0\n1\n", 0), 0u);
+  EXPECT_EQ(text.substr(text.size() - 6), "99999\n");
+  EXPECT_EQ(d.files(), std::vector<std::string>{"out.csv"});
+}
+
+TEST(OutputFile, WithoutCommitNothingChangesAndNoTemporaryIsLeft) {
+  ScratchDir d("of_abort");
+  const std::string p = (d / "out.csv").string();
+  { std::ofstream(p) << "old\n"; }
+  {
+    io::OutputFile f(p);
+    f.stream() << "half a row,";
+  }
+  EXPECT_EQ(slurp(p), "old\n");
+  {
+    io::OutputFile f((d / "new.csv").string());
+    f.stream() << "x";
+    f.abort();
+  }
+  EXPECT_EQ(d.files(), std::vector<std::string>{"out.csv"});
+}
+
+TEST(OutputFile, FailuresNameThePathAndTheReason) {
+  ScratchDir d("of_fail");
+  EXPECT_EQ(error_of([&] { io::OutputFile f(d.path().string()); }),
+            "cannot write '" + d.path().string() + "': Is a directory");
+  EXPECT_EQ(error_of([&] { io::OutputFile f((d / "no" / "x.csv").string()); }),
+            "cannot write '" + (d / "no" / "x.csv").string() + "': No such file or directory");
+  EXPECT_EQ(error_of([&] {
+              io::OutputFile f("/dev/full");
+              f.stream() << "x";
+              f.commit();
+            }),
+            "cannot write '/dev/full': No space left on device");
+  // A file-size limit (in a child, so the limit and the signal disposition stay there).
+  const std::string p = (d / "big.csv").string();
+  const int rc = in_child([&] {
+    io::prepare_signals_for_output();
+    const rlimit lim{4096, 4096};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    const std::string msg = error_of([&] {
+      io::OutputFile f(p);
+      for (int i = 0; i < 10000; ++i) f.stream() << "0123456789\n";
+      f.commit();
+    });
+    return msg == "cannot write '" + p + "': File too large" ? 0 : 1;
+  });
+  EXPECT_EQ(rc, 0);
+  EXPECT_TRUE(d.files().empty()) << "a half file or a temporary was left";
+}
+
+TEST(OutputFile, ASignalRemovesTheTemporary) {
+  ScratchDir d("of_signal");
+  const std::string p = (d / "out.csv").string();
+  const int rc = in_child([&] {
+    io::prepare_signals_for_output();
+    io::OutputFile f(p);
+    f.stream() << "partial";
+    f.stream().flush();
+    ::raise(SIGTERM);
+    return 0;
+  });
+  EXPECT_EQ(rc, 128 + SIGTERM) << "the program must still die of the signal";
+  EXPECT_TRUE(d.files().empty());
+}
+
+TEST(OutputFile, SymlinksAreFollowedAndPermissionsKept) {
+  ScratchDir d("of_link");
+  const std::string target = (d / "real.csv").string();
+  { std::ofstream(target) << "old"; }
+  fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
+  fs::create_symlink("real.csv", d / "link.csv");
+  io::OutputFile f((d / "link.csv").string());
+  f.stream() << "new";
+  f.commit();
+  EXPECT_TRUE(fs::is_symlink(d / "link.csv"));
+  EXPECT_EQ(slurp(target), "new");
+  EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST(OutputFile, NonRegularOutputsAreWrittenInPlace) {
+  io::OutputFile f("/dev/null");
+  f.stream() << "x";
+  f.commit();
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
+TEST(SameFile, SeesThroughLinksAndNotAcrossFiles) {
+  ScratchDir d("same");
+  const std::string a = (d / "a.log").string(), b = (d / "b.log").string();
+  { std::ofstream(a) << "a"; }
+  { std::ofstream(b) << "a"; }
+  fs::create_symlink(a, d / "sym");
+  fs::create_hard_link(a, d / "hard");
+  fs::create_directories(d / "sub");
+  EXPECT_TRUE(io::same_regular_file(a, a));
+  EXPECT_TRUE(io::same_regular_file(a, (d / "sym").string()));
+  EXPECT_TRUE(io::same_regular_file(a, (d / "hard").string()));
+  EXPECT_TRUE(io::same_regular_file(a, (d / "sub" / ".." / "a.log").string()));
+  EXPECT_FALSE(io::same_regular_file(a, b)) << "same contents, other file";
+  EXPECT_FALSE(io::same_regular_file(a, (d / "missing").string()));
+  EXPECT_FALSE(io::same_regular_file("/dev/null", "/dev/null")) << "not a regular file: no data to lose";
+  EXPECT_EQ(io::input_error(a), 0);
+  EXPECT_EQ(io::input_error(d.path().string()), EISDIR);
+  EXPECT_EQ(io::input_error((d / "missing").string()), ENOENT);
+}
+
+TEST(RunProgram, ArgumentsArriveAsTheyAreWithoutAShell) {
+  ScratchDir d("spawn");
+  const std::string tricky = "a'; touch " + (d / "PWNED").string() + "; echo '$(touch x)`y`\" z";
+  EXPECT_TRUE(io::run_program({"test", tricky, "=", tricky}).ok());
+  const auto differ = io::run_program({"test", tricky, "=", "other"});
+  EXPECT_TRUE(differ.exited);
+  EXPECT_EQ(differ.exit_code, 1);
+  EXPECT_EQ(differ.describe(), "exit status 1");
+  EXPECT_TRUE(d.files().empty()) << "an argument was run as shell syntax";
+  const auto missing = io::run_program({(d / "no_such_program").string()});
+  EXPECT_EQ(missing.spawn_error, ENOENT);
+  EXPECT_EQ(missing.describe(), "cannot start: No such file or directory");
+  const auto killed = io::run_program({"sh", "-c", "kill -9 $$"});
+  EXPECT_EQ(killed.signal, 9);
+  EXPECT_FALSE(killed.ok());
+}
