@@ -1,28 +1,99 @@
 #pragma once
-// NavState as CSV rows (fuse_log's contract): fixed precision, so the same input gives the same bytes.
-#include <cstdio>
+// NavState as CSV rows (fuse_log's contract): fixed precision, so the same input gives the same
+// bytes. A row is formatted with std::to_chars into a fixed buffer, each field against explicit
+// bounds (kCsvBounds): a non-finite value or one outside its bounds refuses the whole row, which
+// is counted (refused()) and never written, so the file never holds what was not formatted.
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <ostream>
+#include <system_error>
 
 #include "usv_fusion/nav_state.hpp"
 
 namespace usv_fusion {
 
+/// Bounds of the CSV's fields. Wider than anything a sane state holds (no point of the Earth is
+/// farther than 2e7 m along the surface; plausibility.max_speed_mps is at most 1000 m/s), so only
+/// a broken state meets them.
+struct CsvBounds {
+  double max_abs_t_s = 1e10;         // receive time (the replay's bound too)
+  double max_abs_en_m = 2e7;         // east, north
+  double max_abs_v_mps = 1e4;        // ve, vn
+  double max_std = 1e8;              // every standard deviation, >= 0
+};
+inline constexpr CsvBounds kCsvBounds{};
+
 class NavCsvWriter {
  public:
-  explicit NavCsvWriter(std::ostream& out) : out_(out) {
-    out_ << "t,lat,lon,east,north,ve,vn,heading_deg,std_east,std_north,std_heading_deg,std_ve,std_vn,flags\n";
-  }
-  void write(const NavState& s) {
-    char buf[320];
-    const int n = std::snprintf(buf, sizeof buf, "%.3f,%.9f,%.9f,%.3f,%.3f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%u\n", s.t,
-                                s.lat_deg, s.lon_deg, s.east_m, s.north_m, s.ve_mps, s.vn_mps, s.heading_deg,
-                                s.std_east_m, s.std_north_m, s.std_heading_deg, s.std_ve_mps, s.std_vn_mps,
-                                static_cast<unsigned>(s.flags));
-    out_.write(buf, n);
+  static constexpr const char* kHeader =
+      "t,lat,lon,east,north,ve,vn,heading_deg,std_east,std_north,std_heading_deg,std_ve,std_vn,flags\n";
+
+  explicit NavCsvWriter(std::ostream& out) : out_(out) { out_ << kHeader; }
+
+  /// Writes one row; false when the state holds a value that cannot be written (refused, counted).
+  bool write(const NavState& s) {
+    const auto& b = kCsvBounds;
+    Row r;
+    r.fixed(s.t, 3, b.max_abs_t_s);
+    r.fixed(s.lat_deg, 9, 90.0);
+    r.fixed(s.lon_deg, 9, 180.0);
+    r.fixed(s.east_m, 3, b.max_abs_en_m);
+    r.fixed(s.north_m, 3, b.max_abs_en_m);
+    r.fixed(s.ve_mps, 4, b.max_abs_v_mps);
+    r.fixed(s.vn_mps, 4, b.max_abs_v_mps);
+    r.fixed_in(s.heading_deg, 3, 0.0, 360.0);
+    r.fixed_in(s.std_east_m, 3, 0.0, b.max_std);
+    r.fixed_in(s.std_north_m, 3, 0.0, b.max_std);
+    r.fixed_in(s.std_heading_deg, 3, 0.0, b.max_std);
+    r.fixed_in(s.std_ve_mps, 4, 0.0, b.max_std);
+    r.fixed_in(s.std_vn_mps, 4, 0.0, b.max_std);
+    r.flags(s.flags);
+    if (!r.ok) {
+      ++refused_;
+      return false;
+    }
+    out_.write(r.buf.data(), static_cast<std::streamsize>(r.n));
+    ++written_;
+    return true;
   }
 
+  std::uint64_t written() const { return written_; }
+  std::uint64_t refused() const { return refused_; }
+
  private:
+  /// One row being formatted; ok turns false at the first field that does not fit its bounds
+  /// or the buffer (to_chars never writes past the end it is given).
+  struct Row {
+    std::array<char, 320> buf;
+    std::size_t n = 0;
+    bool ok = true;
+    void fixed(double v, int precision, double max_abs) { fixed_in(v, precision, -max_abs, max_abs); }
+    void fixed_in(double v, int precision, double lo, double hi) {
+      if (!ok || !(v >= lo && v <= hi)) {
+        ok = false;
+        return;
+      }
+      const auto r = std::to_chars(buf.data() + n, buf.data() + buf.size(), v, std::chars_format::fixed, precision);
+      end_field(r);
+    }
+    void flags(std::uint32_t f) {
+      if (!ok) return;
+      end_field(std::to_chars(buf.data() + n, buf.data() + buf.size(), f), '\n');
+    }
+    void end_field(std::to_chars_result r, char sep = ',') {
+      if (r.ec != std::errc() || r.ptr == buf.data() + buf.size()) {
+        ok = false;
+        return;
+      }
+      n = static_cast<std::size_t>(r.ptr - buf.data());
+      buf[n++] = sep;
+    }
+  };
+
   std::ostream& out_;
+  std::uint64_t written_ = 0, refused_ = 0;
 };
 
 }  // namespace usv_fusion
