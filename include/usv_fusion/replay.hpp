@@ -2,11 +2,30 @@
 // Replay: timestamped sentences -> SampleDecoder -> FusionEngine -> NavState on a fixed-rate grid.
 // The one place where log lines become engine input and output times are chosen; fuse_log and
 // simulate_scenarios are front ends around it.
+//
+// The output grid: every multiple k / rate_hz of the log's time base from the engine's
+// (re)initialisation on. A grid time is emitted when the first sentence later than it arrives, so
+// all input up to it has been used, predicted from the engine's time to the grid time. The rules
+// that keep one bad timestamp from doing outsized damage:
+//   - A sentence further ahead of the engine than timing.jump_s (which the engine's TimeBase only
+//     believes once other samples agree) emits nothing: the grid waits for a time the engine takes.
+//   - A grid time the engine has no valid state for (beyond timing.max_horizon_s of prediction,
+//     passed over by a time jump or a gap, before a re-initialisation) is not emitted but counted
+//     (rows_no_state), and skipped in constant time however many grid times a gap spans.
+//   - Emitted times only increase: after a new time base earlier than the last row, grid times
+//     up to the last row are counted (rows_backwards), never emitted.
+// Log lines are checked against their source token (gps, compass, imu): a sample of another kind
+// is counted (source_mismatch) and still used, since the sentence says what it is (a satellite
+// compass sends GGA and HDT on one port, logged under one token).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <istream>
+#include <stdexcept>
 #include <string_view>
+#include <system_error>
+#include <variant>
 
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/log.hpp"
@@ -14,24 +33,78 @@
 
 namespace usv_fusion {
 
+/// Receive times beyond +-kMaxReplayTimeS (317 years) are not used (time_out_of_range): the
+/// output grid's index stays exact and in range.
+inline constexpr double kMaxReplayTimeS = 1e10;
+/// Output rates Replay accepts [Hz] (fuse_log's --rate).
+inline constexpr double kMinReplayRateHz = 1e-3, kMaxReplayRateHz = 1e3;
+
+inline constexpr std::size_t kNumLogErrors = static_cast<std::size_t>(LogError::not_nmea) + 1;
+
+/// The kind of sample a log line's source token announces.
+enum class SourceKind : std::uint8_t { unchecked, gps, compass, imu };
+
+/// gps* / gnss* -> gps, compass* / heading* -> compass, imu* -> imu (case-insensitive); any other
+/// token is not checked.
+constexpr SourceKind source_kind(std::string_view source) {
+  auto starts = [source](std::string_view p) {
+    if (source.size() < p.size()) return false;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (detail::lower_ascii(source[i]) != p[i]) return false;
+    return true;
+  };
+  if (starts("gps") || starts("gnss")) return SourceKind::gps;
+  if (starts("compass") || starts("heading")) return SourceKind::compass;
+  if (starts("imu")) return SourceKind::imu;
+  return SourceKind::unchecked;
+}
+
+/// The source kind a sample belongs to.
+inline SourceKind sample_kind(const SensorSample& s) {
+  if (std::holds_alternative<ImuSample>(s)) return SourceKind::imu;
+  if (std::holds_alternative<CompassHeading>(s)) return SourceKind::compass;
+  return SourceKind::gps;  // GpsFix, GpsVelocity, GpsNoise
+}
+
+constexpr const char* to_string(SourceKind k) {
+  switch (k) {
+    case SourceKind::unchecked: return "unchecked";
+    case SourceKind::gps: return "gps";
+    case SourceKind::compass: return "compass";
+    case SourceKind::imu: return "imu";
+  }
+  return "unknown";
+}
+
 struct ReplayCounters {
   std::uint64_t lines = 0;          // log lines that carried a sentence
   std::uint64_t no_time = 0;        // raw sentences without a receive time: not fusable, skipped
-  std::uint64_t log_errors = 0;     // malformed log lines
+  std::uint64_t log_errors = 0;     // malformed log lines (by kind in log_error_kinds)
+  std::array<std::uint64_t, kNumLogErrors> log_error_kinds{};  // by LogError
+  std::uint64_t time_out_of_range = 0;  // receive time beyond +-kMaxReplayTimeS: skipped
   std::uint64_t rejected = 0;       // corrupt sentences the decoder rejected (reasons in its counters)
   std::uint64_t unused = 0;         // valid sentences of a type that yields no sample (GSV, ZDA, GSA, AIS, ...)
   std::uint64_t samples = 0;        // samples handed to the engine
+  std::uint64_t source_mismatch = 0;  // samples of another kind than their line's source token (still used)
   std::uint64_t outputs = 0;        // states emitted
+  std::uint64_t rows_no_state = 0;  // grid times without a valid state (gap, time jump, horizon, fault): not emitted
+  std::uint64_t rows_backwards = 0; // grid times at or before the last one emitted (an earlier time base): not emitted
 };
 
-/// Feeds sentences in receive-time order to an engine and calls on_state(NavState) at every
-/// multiple of 1/rate_hz on the log's time base once the engine is initialised. A grid time is
-/// emitted when the first sentence later than it arrives (so all input up to it has been used),
-/// predicted from the engine's time to the grid time.
+/// The first source mismatch, for the warning.
+struct SourceMismatch {
+  std::size_t line_no = 0;              // 0: from feed() without a log line
+  SourceKind source = SourceKind::unchecked, sample = SourceKind::unchecked;
+  std::array<char, 8> address{};        // the sentence's first characters ("$GPGGA"), NUL-terminated
+};
+
+/// Feeds sentences in receive-time order to an engine and calls on_state(NavState) on the output
+/// grid (see the file comment).
 template <class Engine> class Replay {
  public:
+  /// Throws std::invalid_argument for a rate outside [kMinReplayRateHz, kMaxReplayRateHz].
   Replay(Engine& engine, double rate_hz, nmea::DecodeOptions options = {})
-      : engine_(engine), period_(1.0 / rate_hz), decoder_(options) {}
+      : engine_(engine), period_(checked_period(rate_hz)), jump_s_(engine.config().timing.jump_s), decoder_(options) {}
 
   template <class OnState> void feed(double t, std::string_view sentence, OnState&& on_state) {
     feed(t, sentence, on_state, [](const SensorSample&) {});
@@ -41,6 +114,60 @@ template <class Engine> class Replay {
   template <class OnState, class OnSample>
   void feed(double t, std::string_view sentence, OnState&& on_state, OnSample&& on_sample) {
     ++counters_.lines;
+    feed_sentence(t, sentence, SourceKind::unchecked, 0, on_state, on_sample);
+  }
+
+  /// One line of a timestamped log (LogReader): errors and raw sentences counted, the source
+  /// token checked against the samples.
+  template <class OnState> void feed_line(const LogLine& line, OnState&& on_state) {
+    if (line.error != LogError::none) {
+      ++counters_.log_errors;
+      ++counters_.log_error_kinds[std::min(static_cast<std::size_t>(line.error), kNumLogErrors - 1)];
+      return;
+    }
+    if (!line.t) {
+      ++counters_.no_time;
+      return;
+    }
+    ++counters_.lines;
+    auto no_hook = [](const SensorSample&) {};
+    feed_sentence(*line.t, line.sentence, source_kind(line.source), line.line_no, on_state, no_hook);
+  }
+
+  /// Reads a whole timestamped log. A read error stops it (read_error()).
+  template <class OnState> void feed_log(std::istream& in, OnState&& on_state) {
+    LogReader reader(in);
+    LogLine line;
+    while (reader.next(line)) feed_line(line, on_state);
+    read_error_ = reader.read_error();
+  }
+
+  /// Emits the remaining grid times up to the engine's time.
+  template <class OnState> void finish(OnState&& on_state) {
+    if (engine_.initialised()) emit_until(std::nextafter(engine_.time(), INFINITY), on_state);
+  }
+
+  const ReplayCounters& counters() const { return counters_; }
+  const nmea::SampleDecoder& decoder() const { return decoder_; }
+  /// Why feed_log() stopped before the end of its input (empty: it did not).
+  const std::error_code& read_error() const { return read_error_; }
+  /// The first sample whose kind differed from its line's source token (valid when counted).
+  const SourceMismatch& first_source_mismatch() const { return first_mismatch_; }
+
+ private:
+  static double checked_period(double rate_hz) {
+    if (!(rate_hz >= kMinReplayRateHz && rate_hz <= kMaxReplayRateHz))
+      throw std::invalid_argument("Replay: the output rate must be in [0.001, 1000] Hz");
+    return 1.0 / rate_hz;
+  }
+
+  template <class OnState, class OnSample>
+  void feed_sentence(double t, std::string_view sentence, SourceKind source, std::size_t line_no, OnState& on_state,
+                     OnSample& on_sample) {
+    if (!(std::abs(t) <= kMaxReplayTimeS)) {
+      ++counters_.time_out_of_range;
+      return;
+    }
     emit_until(t, on_state);
     const nmea::DecodeResult r = decoder_.decode(sentence, t);
     if (r.error == nmea::Error::unsupported || (r.error == nmea::Error::none && r.count == 0)) {
@@ -52,61 +179,78 @@ template <class Engine> class Replay {
       return;
     }
     for (int i = 0; i < r.count; ++i) {
-      on_sample(r.samples[static_cast<std::size_t>(i)]);
-      engine_.push(r.samples[static_cast<std::size_t>(i)]);
+      const SensorSample& s = r.samples[static_cast<std::size_t>(i)];
+      if (source != SourceKind::unchecked && sample_kind(s) != source) note_mismatch(source, s, sentence, line_no);
+      on_sample(s);
+      engine_.push(s);
       ++counters_.samples;
     }
-    if (t > last_t_) last_t_ = t;
   }
 
-  /// Reads a whole timestamped log.
-  template <class OnState> void feed_log(std::istream& in, OnState&& on_state) {
-    LogReader reader(in);
-    LogLine line;
-    while (reader.next(line)) {
-      if (line.error != LogError::none) {
-        ++counters_.log_errors;
-        continue;
-      }
-      if (!line.t) {
-        ++counters_.no_time;
-        continue;
-      }
-      feed(*line.t, line.sentence, on_state);
+  void note_mismatch(SourceKind source, const SensorSample& s, std::string_view sentence, std::size_t line_no) {
+    if (counters_.source_mismatch++ == 0) {
+      first_mismatch_.line_no = line_no;
+      first_mismatch_.source = source;
+      first_mismatch_.sample = sample_kind(s);
+      const std::size_t n = std::min(sentence.size(), first_mismatch_.address.size() - 1);
+      for (std::size_t i = 0; i < n; ++i) first_mismatch_.address[i] = sentence[i] == ',' ? '\0' : sentence[i];
     }
   }
 
-  /// Emits the remaining grid times up to the last sentence's time.
-  template <class OnState> void finish(OnState&& on_state) { emit_until(std::nextafter(last_t_, INFINITY), on_state); }
+  /// Grid index of the first grid time at or after x (|x| <= kMaxReplayTimeS, so it fits).
+  std::int64_t index_at_or_after(double x) const { return static_cast<std::int64_t>(std::ceil(x / period_ - 1e-9)); }
 
-  const ReplayCounters& counters() const { return counters_; }
-  const nmea::SampleDecoder& decoder() const { return decoder_; }
-
- private:
+  /// Emits the grid times before t for which the engine has a state.
   template <class OnState> void emit_until(double t, OnState& on_state) {
     if (!engine_.initialised()) return;
-    if (engine_.counters().initialisations != inits_seen_) {  // (re)initialised: restart the grid there
+    const double now = engine_.time();
+    if (engine_.counters().initialisations != inits_seen_) {  // (re)initialised: the grid restarts there
       inits_seen_ = engine_.counters().initialisations;
-      next_k_ = -1;
+      const std::int64_t k0 = index_at_or_after(now);
+      if (grid_started_ && k0 > next_k_) counters_.rows_no_state += static_cast<std::uint64_t>(k0 - next_k_);
+      next_k_ = k0;
+      grid_started_ = true;
     }
-    if (next_k_ < 0) next_k_ = static_cast<std::int64_t>(std::ceil(engine_.time() / period_ - 1e-9));
+    if (!(t - now <= jump_s_)) return;  // a time the engine does not (yet) believe: wait
+    if (const std::int64_t k_now = index_at_or_after(now - 1e-9); next_k_ < k_now) {  // the engine's time passed them
+      counters_.rows_no_state += static_cast<std::uint64_t>(k_now - next_k_);
+      next_k_ = k_now;
+    }
+    if (any_emitted_ && next_k_ <= last_k_) {  // an earlier time base: only times after the last row
+      const std::int64_t k = std::min(last_k_ + 1, index_at_or_after(t));
+      if (k > next_k_) counters_.rows_backwards += static_cast<std::uint64_t>(k - next_k_);
+      next_k_ = std::max(next_k_, k);
+      if (next_k_ <= last_k_) return;
+    }
     for (;;) {
       const double tk = static_cast<double>(next_k_) * period_;
       if (!(tk < t)) break;
-      ++next_k_;
-      if (tk < engine_.time() - 1e-9) continue;  // before the engine's time (e.g. after a reset)
-      on_state(engine_.state_at(tk));
+      const NavState s = engine_.state_at(tk);  // tk within 1e-9 s before the engine: its state()
+      if (!s.valid() || (tk > now && s.t != tk)) {  // stale beyond the horizon, or a fault: so are the later ones
+        const std::int64_t k_end = index_at_or_after(t);
+        counters_.rows_no_state += static_cast<std::uint64_t>(k_end - next_k_);
+        next_k_ = k_end;
+        break;
+      }
+      last_k_ = next_k_++;
+      any_emitted_ = true;
+      on_state(s);
       ++counters_.outputs;
     }
   }
 
   Engine& engine_;
   double period_;
+  double jump_s_;
   nmea::SampleDecoder decoder_;
   ReplayCounters counters_;
-  std::int64_t next_k_ = -1;
+  SourceMismatch first_mismatch_;
+  std::error_code read_error_;
+  std::int64_t next_k_ = 0;   // next grid index to emit (valid when grid_started_)
+  std::int64_t last_k_ = 0;   // last grid index emitted (valid when any_emitted_)
+  bool grid_started_ = false;
+  bool any_emitted_ = false;
   std::uint64_t inits_seen_ = 0;
-  double last_t_ = -INFINITY;
 };
 
 }  // namespace usv_fusion

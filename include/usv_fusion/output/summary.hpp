@@ -1,10 +1,13 @@
 #pragma once
 // Human-readable summary of a replay's counts (input lines, decoder, engine), for standard error.
+#include <algorithm>
+#include <cstdint>
 #include <ostream>
 
 #include "usv_fusion/engine/compass_policy.hpp"
 #include "usv_fusion/engine/counters.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
+#include "usv_fusion/replay.hpp"
 
 namespace usv_fusion {
 
@@ -43,11 +46,40 @@ inline void write_decoder_counters(std::ostream& os, const nmea::DecodeCounters&
   os << "\n";
 }
 
-template <class ReplayT, class EngineT> void write_summary(std::ostream& os, const ReplayT& replay, const EngineT& engine) {
-  const auto& r = replay.counters();
-  os << "input: sentences " << r.lines << ", without time " << r.no_time << ", malformed log lines " << r.log_errors
-     << ", corrupt " << r.rejected << ", unused types " << r.unused << ", samples " << r.samples << ", states written "
-     << r.outputs << "\n";
+/// The replay's input and output counts; rows_refused: rows the CSV writer refused.
+inline void write_replay_counters(std::ostream& os, const ReplayCounters& r, std::uint64_t rows_refused = 0) {
+  os << "input: sentences " << r.lines << ", without time " << r.no_time << ", malformed log lines " << r.log_errors;
+  if (r.log_errors) {
+    const char* sep = " (";
+    for (std::size_t i = 1; i < kNumLogErrors; ++i)
+      if (r.log_error_kinds[i]) {
+        os << sep << to_string(static_cast<LogError>(i)) << "=" << r.log_error_kinds[i];
+        sep = ", ";
+      }
+    os << ")";
+  }
+  os << ", times out of range " << r.time_out_of_range << ", corrupt " << r.rejected << ", unused types " << r.unused
+     << ", samples " << r.samples << "\n";
+  os << "output: rows written " << (r.outputs - std::min(rows_refused, r.outputs)) << "; not written: "
+     << r.rows_no_state << " without a valid state (gap, time jump, re-initialisation, beyond the prediction horizon), "
+     << r.rows_backwards << " at or before the last row (an earlier time base), " << rows_refused
+     << " refused by the writer (non-finite or out-of-range values)\n";
+}
+
+/// A warning line when samples did not match their line's source token.
+template <class ReplayT> void write_source_warning(std::ostream& os, const ReplayT& replay) {
+  const std::uint64_t n = replay.counters().source_mismatch;
+  if (!n) return;
+  const SourceMismatch& m = replay.first_source_mismatch();
+  os << "warning: " << n << " sample" << (n == 1 ? "" : "s") << " of another kind than the line's source token, used as "
+     << "their sentence says (first: line " << m.line_no << ", source " << to_string(m.source) << ", a "
+     << to_string(m.sample) << " sentence " << m.address.data() << ")\n";
+}
+
+template <class ReplayT, class EngineT>
+void write_summary(std::ostream& os, const ReplayT& replay, const EngineT& engine, std::uint64_t rows_refused = 0) {
+  write_replay_counters(os, replay.counters(), rows_refused);
+  write_source_warning(os, replay);
   write_decoder_counters(os, replay.decoder().counters());
   write_engine_counters(os, engine.counters());
   const auto& v = engine.magnetic_variation();
