@@ -1,66 +1,84 @@
 // fuse_log: replay a timestamped sensor log through FusionEngine and write the fused track as CSV.
-//   fuse_log --input LOG --output CSV [--config YAML] [--rate HZ]
+//   fuse_log --input LOG --output CSV [--config YAML] [--rate HZ] [--lenient]
 // Corrupt lines are counted and skipped; a summary of the counts goes to standard error.
+// The CSV is written to CSV.tmp.<pid> and renamed over CSV when complete, so a failed run leaves
+// CSV as it was. Exit status (io/exit_codes.hpp):
+//   0  the log was read to its end and the CSV written;
+//   1  the log cannot be read, or the CSV cannot be written (path and reason on standard error);
+//   2  usage or configuration error, or an output that is the input (the log is never overwritten).
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
+#include <cerrno>
 #include <fstream>
 #include <iostream>
 #include <string>
 
-#include "usv_fusion/engine/config.hpp"
-#include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/engine.hpp"
-#include "usv_fusion/replay.hpp"
-#include "usv_fusion/output/summary.hpp"
+#include "usv_fusion/engine/config.hpp"
 #include "usv_fusion/engine/config_yaml.hpp"
+#include "usv_fusion/io/cli.hpp"
+#include "usv_fusion/io/exit_codes.hpp"
+#include "usv_fusion/io/output_file.hpp"
+#include "usv_fusion/output/csv.hpp"
+#include "usv_fusion/output/summary.hpp"
+#include "usv_fusion/replay.hpp"
+
+using namespace usv_fusion;
 
 int main(int argc, char** argv) {
+  io::prepare_signals_for_output();
   CLI::App app{"Replay a timestamped sensor log through the usv_fusion UKF and write the fused track as CSV"};
   std::string input, output, config_path;
   double rate = 10.0;
   bool lenient = false;
   app.add_option("--input", input, "timestamped sensor log (<t> <source> <sentence> per line)")->required();
-  app.add_option("--output", output, "CSV file to write")->required();
+  app.add_option("--output", output, "CSV file to write (replaced only when complete)")->required();
   app.add_option("--config", config_path, "engine configuration (YAML)");
-  app.add_option("--rate", rate, "output rate [Hz]")->check(CLI::PositiveNumber);
+  app.add_option("--rate", rate, "output rate [Hz]")->check(io::number_in(kMinReplayRateHz, kMaxReplayRateHz, "Hz"));
   app.add_flag("--lenient", lenient, "accept sentences without a checksum");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
 
-  usv_fusion::EngineConfig config;
-  if (auto c = usv_fusion::load_config_or_report(config_path, "fuse_log", std::cerr)) {
+  EngineConfig config;
+  if (auto c = load_config_or_report(config_path, "fuse_log", std::cerr)) {
     config = *c;
   } else {
-    return 2;
+    return io::kExitUsage;
+  }
+  if (const int err = io::input_error(input)) {
+    std::cerr << "fuse_log: " << io::read_error(input, err) << "\n";
+    return io::kExitFailure;
+  }
+  if (io::same_regular_file(input, output)) {
+    std::cerr << "fuse_log: the output '" << output << "' is the input '" << input << "': refusing to overwrite the log\n";
+    return io::kExitUsage;
   }
   std::ifstream in(input, std::ios::binary);
   if (!in) {
-    std::cerr << "fuse_log: cannot read '" << input << "'\n";
-    return 2;
-  }
-  std::ofstream out(output, std::ios::binary);
-  if (!out) {
-    std::cerr << "fuse_log: cannot write '" << output << "'\n";
-    return 2;
+    std::cerr << "fuse_log: " << io::read_error(input, errno) << "\n";
+    return io::kExitFailure;
   }
   try {
-    usv_fusion::FusionEngine engine(config);
-    usv_fusion::nmea::DecodeOptions options;
+    io::OutputFile out(output);
+    FusionEngine engine(config);
+    nmea::DecodeOptions options;
     options.lenient_checksum = lenient;
-    usv_fusion::Replay<usv_fusion::FusionEngine> replay(engine, rate, options);
-    usv_fusion::NavCsvWriter csv(out);
-    auto on_state = [&](const usv_fusion::NavState& s) { csv.write(s); };
+    Replay<FusionEngine> replay(engine, rate, options);
+    NavCsvWriter csv(out.stream());
+    auto on_state = [&](const NavState& s) {
+      csv.write(s);
+      if (out.error()) throw io::Error(io::write_error(output, out.error()));  // stop at the first failed write
+    };
     replay.feed_log(in, on_state);
-    replay.finish(on_state);
-    out.flush();
-    if (!out) {
-      std::cerr << "fuse_log: writing '" << output << "' failed\n";
-      return 2;
+    if (replay.read_error()) {
+      std::cerr << "fuse_log: cannot read '" << input << "': " << replay.read_error().message() << "\n";
+      return io::kExitFailure;  // `out` is abandoned: the CSV keeps its old contents
     }
-    usv_fusion::write_summary(std::cerr, replay, engine);
+    replay.finish(on_state);
+    out.commit();
+    write_summary(std::cerr, replay, engine, csv.refused());
   } catch (const std::exception& e) {
     std::cerr << "fuse_log: " << e.what() << "\n";
-    return 2;
+    return io::kExitFailure;
   }
-  return 0;
+  return io::kExitOk;
 }

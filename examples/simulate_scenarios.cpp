@@ -3,14 +3,16 @@
 // For each scenario: a Monte Carlo over seeds of Simulator -> timestamped log -> SampleDecoder ->
 // FusionEngine (UKF; and the EKF and the paper's 5-state UKF on the same log). Writes CSVs of
 // truth, raw and fused (seed 0), RMSE over time across seeds, per-seed RMSEs, summary.json,
-// summary.md, and the figures (scripts/plot_results.py, matplotlib).
+// summary.md, and the figures (scripts/plot_results.py, matplotlib, run without a shell).
+// Every file is written whole or not at all (io/output_file.hpp). Exit status
+// (io/exit_codes.hpp): 0 done; 1 a file cannot be written or plotting failed (path and reason on
+// standard error; the files written before stay complete); 2 usage or configuration error.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -18,6 +20,10 @@
 #include <unistd.h>
 
 #include "usv_fusion/eval/monte_carlo.hpp"
+#include "usv_fusion/io/cli.hpp"
+#include "usv_fusion/io/exit_codes.hpp"
+#include "usv_fusion/io/output_file.hpp"
+#include "usv_fusion/io/run_program.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/engine/config_yaml.hpp"
@@ -33,9 +39,15 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+/// Writes the file at p with fill(std::ostream&): complete, or not at all (io::Error names it).
+template <class Fill> void write_file(const fs::path& p, Fill&& fill) {
+  io::OutputFile f(p.string());
+  fill(f.stream());
+  f.commit();
+}
+
 void write_tracks(const fs::path& dir, const eval::RunResult& r) {
-  {
-    std::ofstream o(dir / "truth.csv");
+  write_file(dir / "truth.csv", [&](std::ostream& o) {
     o << "t,lat,lon,east,north,ve,vn,heading_deg\n";
     char b[256];
     for (const auto& s : r.truth) {
@@ -43,27 +55,25 @@ void write_tracks(const fs::path& dir, const eval::RunResult& r) {
                     s.north_m, s.ve_mps, s.vn_mps, s.heading_deg);
       o << b;
     }
-  }
-  {
-    std::ofstream o(dir / "raw_gps.csv");
+  });
+  write_file(dir / "raw_gps.csv", [&](std::ostream& o) {
     o << "t,east,north,pos_err\n";
     char b[128];
     for (const auto& p : r.raw_gps) {
       std::snprintf(b, sizeof b, "%.3f,%.3f,%.3f,%.3f\n", p.t, p.east_m, p.north_m, p.err);
       o << b;
     }
-  }
-  {
-    std::ofstream o(dir / "raw_compass.csv");
+  });
+  write_file(dir / "raw_compass.csv", [&](std::ostream& o) {
     o << "t,heading_deg,hdg_err_deg\n";
     char b[128];
     for (const auto& p : r.raw_compass) {
       std::snprintf(b, sizeof b, "%.3f,%.3f,%.3f\n", p.t, p.heading_deg, p.err_deg);
       o << b;
     }
-  }
+  });
   auto fused = [&](const char* name, const eval::FilterScore& f) {
-    std::ofstream o(dir / name);
+    write_file(dir / name, [&](std::ostream& o) {
     o << "t,east,north,heading_deg,pos_err,hdg_err_deg,vel_err,std_east,std_north,std_heading_deg,dead_reckoning\n";
     char b[256];
     for (const auto& p : f.track) {
@@ -72,6 +82,7 @@ void write_tracks(const fs::path& dir, const eval::RunResult& r) {
                     p.dead_reckoning ? 1 : 0);
       o << b;
     }
+    });
   };
   fused("fused_ukf.csv", r.ukf);
   if (!r.ekf.track.empty()) fused("fused_ekf.csv", r.ekf);
@@ -79,7 +90,7 @@ void write_tracks(const fs::path& dir, const eval::RunResult& r) {
 }
 
 void write_over_time(const fs::path& dir, const eval::ScenarioSummary& m) {
-  std::ofstream o(dir / "rmse_over_time.csv");
+  write_file(dir / "rmse_over_time.csv", [&](std::ostream& o) {
   o << "t,raw_pos,ukf_pos,ekf_pos,paper_pos,raw_hdg,ukf_hdg,ekf_hdg,paper_hdg\n";
   const std::size_t n = m.ukf.pos_t.size();
   auto v = [](const eval::RmseOverTime& s, std::size_t k) -> std::string {
@@ -89,16 +100,18 @@ void write_over_time(const fs::path& dir, const eval::ScenarioSummary& m) {
     o << fmt("%.1f", m.ukf.pos_t.time(k)) << "," << v(m.raw_pos_t, k) << "," << v(m.ukf.pos_t, k) << ","
       << v(m.ekf.pos_t, k) << "," << v(m.paper.pos_t, k) << "," << v(m.raw_hdg_t, k) << "," << v(m.ukf.hdg_t, k)
       << "," << v(m.ekf.hdg_t, k) << "," << v(m.paper.hdg_t, k) << "\n";
+  });
 }
 
 void write_seeds(const fs::path& dir, const eval::ScenarioSummary& m) {
-  std::ofstream o(dir / "seeds.csv");
+  write_file(dir / "seeds.csv", [&](std::ostream& o) {
   o << "seed,raw_pos,ukf_pos,ekf_pos,paper_pos,raw_hdg,ukf_hdg,ekf_hdg,paper_hdg,raw_vel,ukf_vel,ukf_nees_pos\n";
   auto at = [](const eval::Spread& s, std::size_t i) { return i < s.n() ? fmt("%.4f", s.values[i]) : std::string(); };
   for (std::size_t i = 0; i < m.raw_pos.n(); ++i)
     o << i << "," << at(m.raw_pos, i) << "," << at(m.ukf.pos, i) << "," << at(m.ekf.pos, i) << "," << at(m.paper.pos, i)
       << "," << at(m.raw_hdg, i) << "," << at(m.ukf.hdg, i) << "," << at(m.ekf.hdg, i) << "," << at(m.paper.hdg, i)
       << "," << at(m.raw_vel, i) << "," << at(m.ukf.vel, i) << "," << at(m.ukf.nees_pos, i) << "\n";
+  });
 }
 
 nlohmann::json spread_json(const eval::Spread& s) {
@@ -215,13 +228,14 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "write the CSVs and tables only");
   app.add_flag("--no-ekf", no_ekf, "skip the EKF comparison");
   app.add_flag("--no-paper-model", no_paper, "skip the paper's 5-state UKF");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
+  io::prepare_signals_for_output();
 
   eval::RunOptions opt;
   if (auto c = load_config_or_report(config_path, "simulate_scenarios", std::cerr)) {
     opt.engine = *c;
   } else {
-    return 2;
+    return io::kExitUsage;
   }
   opt.run_ekf = !no_ekf;
   opt.run_paper = !no_paper;
@@ -240,40 +254,42 @@ int main(int argc, char** argv) {
       write_tracks(dir, m.first);
       write_over_time(dir, m);
       write_seeds(dir, m);
-      {  // seed 0's sensor log, so that anyone can replay it with fuse_log or inspect it with nmea_dump
-        std::ofstream lf(dir / "seed0.log");
+      // seed 0's sensor log, so that anyone can replay it with fuse_log or inspect it with nmea_dump
+      write_file(dir / "seed0.log", [&](std::ostream& lf) {
         LogWriter lw(lf);
         lw.comment(sc.name + ", seed 0: " + sc.description);
         sim::SimConfig simcfg = opt.sim;
         simcfg.truth_lat_lon = false;
         sim::Simulator(sc, simcfg, 0).run([](const sim::TruthSample&) {},
                                            [&](double t, const char* src, std::string_view s) { lw.write(t, src, s); });
-      }
+      });
       summary[sc.name] = scenario_json(m, sc);
       std::cerr << "simulate_scenarios: " << sc.name << " done in " << fmt("%.1f", m.runtime_s) << " s: position "
                 << fmt("%.2f", m.raw_pos.mean()) << " -> " << fmt("%.2f", m.ukf.pos.mean()) << " m, heading "
                 << fmt("%.2f", m.raw_hdg.mean()) << " -> " << fmt("%.2f", m.ukf.hdg.mean()) << " deg\n";
       all.emplace_back(std::move(m), sc);
     }
-    std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
-    std::ofstream(out / "summary.md") << markdown(all);
+    write_file(out / "summary.json", [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
+    write_file(out / "summary.md", [&](std::ostream& o) { o << markdown(all); });
 
     if (!no_plots) {
       const fs::path script = find_plot_script();
       if (script.empty()) {
         std::cerr << "simulate_scenarios: plot_results.py not found (set USV_FUSION_PLOT_SCRIPT); CSVs are written\n";
-        return 1;
+        return io::kExitFailure;
       }
-      const char* py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-      const std::string cmd = std::string(py) + " '" + script.string() + "' '" + out.string() + "'";
-      if (std::system(cmd.c_str()) != 0) {
-        std::cerr << "simulate_scenarios: plotting failed (" << cmd << "); CSVs and summary are written\n";
-        return 1;
+      // An argument vector, no shell: the folder's name is passed as it is, quotes and all.
+      const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+      const io::ProgramResult r = io::run_program({py, script.string(), out.string()});
+      if (!r.ok()) {
+        std::cerr << "simulate_scenarios: plotting failed (" << py << " " << script.string() << ": " << r.describe()
+                  << "); CSVs and summary are written\n";
+        return io::kExitFailure;
       }
     }
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // io::Error names the file; filesystem_error the folder
     std::cerr << "simulate_scenarios: " << e.what() << "\n";
-    return 2;
+    return io::kExitFailure;
   }
-  return 0;
+  return io::kExitOk;
 }

@@ -35,7 +35,10 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 
 # Tests that run the example programs need them built first.
-foreach(_pair "test_nmea_dump:nmea_dump" "test_fuse_log:fuse_log" "test_simulate_scenarios:simulate_scenarios")
+foreach(_pair "test_nmea_dump:nmea_dump" "test_fuse_log:fuse_log" "test_simulate_scenarios:simulate_scenarios"
+              "test_programs_fuse_log:fuse_log" "test_programs_simulate:simulate_scenarios"
+              "test_programs_exit_codes:fuse_log" "test_programs_exit_codes:nmea_dump"
+              "test_programs_exit_codes:simulate_scenarios" "test_programs_exit_codes:outage_study")
   string(REPLACE ":" ";" _p ${_pair})
   list(GET _p 0 _t)
   list(GET _p 1 _e)

@@ -1,0 +1,3 @@
+# item 5: NaN for a rate
+imu:
+  accel_psd: .nan

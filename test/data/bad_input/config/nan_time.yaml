@@ -1,0 +1,3 @@
+# item 5: NaN for a time
+timing:
+  max_gap_s: .nan

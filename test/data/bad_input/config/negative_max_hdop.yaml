@@ -1,0 +1,3 @@
+# item 5: a negative limit rejects every fix
+gps:
+  max_hdop: -5

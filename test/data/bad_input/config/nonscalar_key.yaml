@@ -1,0 +1,3 @@
+# item 4: a key that is not a plain scalar
+? [a, b]
+: 1

@@ -1,0 +1,2 @@
+# the top level is not a map
+3

@@ -1,0 +1,3 @@
+# not YAML at all
+gps: {min_sats: 4
+  : ][

@@ -1,0 +1,3 @@
+# nothing where a number belongs
+gps:
+  min_sats:

@@ -1,0 +1,3 @@
+# a quoted number is a string
+gps:
+  max_hdop: "10"

@@ -1,0 +1,3 @@
+# a sequence where a number belongs
+gps:
+  min_sats: [4]

@@ -1,0 +1,3 @@
+# item 12: !!str 4 is a string, not an integer
+gps:
+  min_sats: !!str 4
