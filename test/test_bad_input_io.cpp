@@ -137,6 +137,22 @@ TEST(OutputFile, SymlinksAreFollowedAndPermissionsKept) {
   EXPECT_EQ(fs::status(target).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
 }
 
+TEST(OutputFile, AFileTheUserMayNotWriteIsRefusedNotReplaced) {
+  ScratchDir d("of_readonly");
+  fs::permissions(d.path(), fs::perms::all);  // anyone may create files here, so only the file protects itself
+  const std::string p = (d / "protected.csv").string();
+  { std::ofstream(p) << "keep"; }
+  fs::permissions(p, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const int rc = in_child([&] {
+    if (::getuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) return 2;  // root writes anything
+    return error_of([&] { io::OutputFile f(p); }) == "cannot write '" + p + "': Permission denied" ? 0 : 1;
+  });
+  if (rc == 2) GTEST_SKIP() << "running as root and cannot drop to uid 65534";
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(slurp(p), "keep");
+  EXPECT_EQ(d.files(), std::vector<std::string>{"protected.csv"});
+}
+
 TEST(OutputFile, NonRegularOutputsAreWrittenInPlace) {
   io::OutputFile f("/dev/null");
   f.stream() << "x";

@@ -1,5 +1,6 @@
 // fuse_log contract: CSV header and rate, corrupt lines counted and skipped (never fatal),
-// a summary on standard error, the same bytes for the same input, clear errors for bad arguments.
+// a summary on standard error, the same bytes for the same input, clear errors for bad arguments
+// with the documented exit codes (bad input at large: test_programs_fuse_log).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "require_input.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
@@ -66,7 +68,7 @@ fs::path make_log(int* corrupt_lines) {
 }  // namespace
 
 TEST(FuseLog, ContractOnASimulatedLog) {
-  if (!fs::exists(kExe)) GTEST_SKIP() << "fuse_log not built at " << kExe.string();
+  USV_FUSION_REQUIRE_INPUT(fs::exists(kExe), "fuse_log not built at " << kExe.string());
   int corrupt = 0;
   const fs::path log = make_log(&corrupt);
   ASSERT_GT(corrupt, 0);
@@ -103,6 +105,7 @@ TEST(FuseLog, ContractOnASimulatedLog) {
   EXPECT_NE(summary.find("corrupt"), std::string::npos) << summary;
   EXPECT_NE(summary.find("engine:"), std::string::npos) << summary;
   EXPECT_NE(summary.find("checksum="), std::string::npos) << summary;
+  EXPECT_NE(summary.find("output: rows written " + std::to_string(rows) + ";"), std::string::npos) << summary;
 
   // Another rate.
   ASSERT_EQ(run("--input " + log.string() + " --output " + csv2.string() + " --rate 2", err), 0);
@@ -114,12 +117,12 @@ TEST(FuseLog, ContractOnASimulatedLog) {
 }
 
 TEST(FuseLog, BadArgumentsAreClearErrors) {
-  if (!fs::exists(kExe)) GTEST_SKIP() << "fuse_log not built at " << kExe.string();
+  USV_FUSION_REQUIRE_INPUT(fs::exists(kExe), "fuse_log not built at " << kExe.string());
   const fs::path err = scratch("err2.txt"), csv = scratch("x.csv");
-  EXPECT_NE(run("--input /nonexistent.log --output " + csv.string(), err), 0);
-  EXPECT_NE(slurp(err).find("cannot read"), std::string::npos) << slurp(err);
-  EXPECT_NE(run("--output " + csv.string(), err), 0);  // --input is required
-  EXPECT_NE(run("--input /dev/null --output " + csv.string() + " --rate -1", err), 0);
+  EXPECT_EQ(run("--input /nonexistent.log --output " + csv.string(), err), 1);
+  EXPECT_NE(slurp(err).find("cannot read '/nonexistent.log': No such file or directory"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run("--output " + csv.string(), err), 2);  // --input is required
+  EXPECT_EQ(run("--input /dev/null --output " + csv.string() + " --rate -1", err), 2);
   // An empty log is not an error: a header and no rows.
   EXPECT_EQ(run("--input /dev/null --output " + csv.string(), err), 0) << slurp(err);
   EXPECT_EQ(slurp(csv).find('\n'), slurp(csv).size() - 1);

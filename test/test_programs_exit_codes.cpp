@@ -21,6 +21,9 @@ namespace {
 const fs::path kBadInput = fs::path(USV_FUSION_TEST_DATA_DIR) / "bad_input";
 const std::string kLog = (kBadInput / "base.log").string();
 const std::string kBadConfig = (kBadInput / "config" / "duplicate_section.yaml").string();
+// Item 4: these aborted every program that loads a configuration.
+const std::string kNonScalarKey = (kBadInput / "config" / "nonscalar_key_in_section.yaml").string();
+const std::string kConfigDir = (kBadInput / "config").string();
 
 struct Case {
   Case(std::vector<std::string> a, int code, std::string s, std::string out = {})
@@ -57,6 +60,8 @@ TEST(ExitCodes, FuseLog) {
                         {{"--input", kLog, "--output", out, "--bogus"}, 2, "--bogus"},
                         {{"--input", kLog, "--output", out, "--rate", "1e9"}, 2, "outside [0.001, 1000] Hz"},
                         {{"--input", kLog, "--output", out, "--config", kBadConfig}, 2, "appears twice"},
+                        {{"--input", kLog, "--output", out, "--config", kNonScalarKey}, 2, "not a plain name"},
+                        {{"--input", kLog, "--output", out, "--config", kConfigDir}, 2, "Is a directory"},
                         {{"--input", kLog, "--output", kLog}, 2, "is the input"},
                         {{"--input", d.path().string(), "--output", out}, 1, "Is a directory"},
                         {{"--input", kLog, "--output", "/dev/full"}, 1, "No space left on device"},
@@ -73,6 +78,8 @@ TEST(ExitCodes, SimulateScenarios) {
                                   {{"--out", (d / "o").string(), "--seeds", "0"}, 2, "--seeds"},
                                   {{"--out", (d / "o").string(), "--bogus"}, 2, "--bogus"},
                                   {{"--out", (d / "o").string(), "--config", kBadConfig}, 2, "appears twice"},
+                                  {{"--out", (d / "o").string(), "--config", kNonScalarKey}, 2, "not a plain name"},
+                                  {{"--out", (d / "o").string(), "--config", kConfigDir}, 2, "Is a directory"},
                                   {{"--out", (d / "file").string(), "--seeds", "1", "--no-plots"}, 1, "file"},
                               });
 }
@@ -84,6 +91,8 @@ TEST(ExitCodes, OutageStudy) {
                             {{"--seeds", "0"}, 2, "--seeds"},
                             {{"--bogus"}, 2, "--bogus"},
                             {{"--config", kBadConfig}, 2, "appears twice"},
+                            {{"--config", kNonScalarKey}, 2, "not a plain name"},
+                            {{"--config", kConfigDir}, 2, "Is a directory"},
                             {{"--seeds", "1"}, 1, "outage_study: error writing standard output: No space left on device",
                              "/dev/full"},
                             {{"--seeds", "1"}, 0, "outage error above 10 m"},

@@ -8,7 +8,8 @@
 // either what it held before or the whole new output, never a half file. The temporary is removed
 // on any failure, when the OutputFile is destroyed without commit(), and, after
 // prepare_signals_for_output(), on SIGINT, SIGTERM and SIGHUP. A symbolic link is followed (its
-// target is replaced, the link stays); an existing file keeps its permission bits. Anything else
+// target is replaced, the link stays); an existing file keeps its permission bits, and one the
+// user may not write is refused (EACCES) rather than replaced. Anything else
 // that is not a directory (a FIFO, /dev/null, /dev/stdout) is written in place.
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -182,9 +183,10 @@ class OutputFile {
       buf_.set_fd(fd_);
       return;
     }
-    if (exists) {  // follow symbolic links to the file they name
+    if (exists) {  // follow symbolic links to the file they name; respect a write-protected file
       char real[PATH_MAX + 1];
       if (::realpath(path_.c_str(), real)) target_ = real;
+      if (::access(target_.c_str(), W_OK) != 0) throw Error(write_error(path_, errno));
     }
     tmp_ = target_ + ".tmp." + std::to_string(::getpid());
     for (int attempt = 0; attempt < 2 && fd_ < 0; ++attempt) {
