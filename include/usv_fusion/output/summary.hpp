@@ -43,7 +43,8 @@ inline void write_decoder_counters(std::ostream& os, const nmea::DecodeCounters&
       any = true;
     }
   if (!any) os << " none";
-  os << "\n";
+  os << "\ndecoder: informative fields left absent " << c.informative_dropped << ", GSA values after VDOP ignored "
+     << c.gsa_unknown_trailing << "\n";
 }
 
 /// The replay's input and output counts; rows_refused: rows the CSV writer refused.
