@@ -6,17 +6,21 @@
 //                [--write-log FILE [--log-seed S]]
 // Effects: docs/scenarios.md, "At sea". LIST is comma separated: names, all, every, none, -name.
 // Prints a table (rows: effect sets) and, for the first effect set, each seed's numbers and
-// PASS/FAIL per criterion. Exits 0 when the criteria fail (it is a study); 2 on bad input.
+// PASS/FAIL per criterion. Exit status (io/exit_codes.hpp): 0 also when the criteria fail (it is a
+// study); 1 when the log or standard output cannot be written; 2 on a usage or configuration error.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "usv_fusion/engine/config_yaml.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
+#include "usv_fusion/io/cli.hpp"
+#include "usv_fusion/io/exit_codes.hpp"
+#include "usv_fusion/io/output_file.hpp"
+#include "usv_fusion/io/standard_output.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 
@@ -90,8 +94,8 @@ void print_criteria(const eval::AtSeaStudy& s, const eval::AtSeaCriteria& c) {
 
 void write_log(const std::string& path, const sim::Scenario& sc, const sim::AtSeaEffects& fx, std::uint64_t seed,
                const eval::AtSeaOptions& o) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  io::OutputFile out(path);  // whole or not at all; io::Error names the path and the reason
+  std::ostream& f = out.stream();
   sim::SimConfig cfg = eval::at_sea_sim_config(seed, fx, o);
   LogWriter lw(f);
   lw.comment(sc.name + ", seed " + std::to_string(seed) + ", at sea: " + fx.to_string());
@@ -108,8 +112,7 @@ void write_log(const std::string& path, const sim::Scenario& sc, const sim::AtSe
              fmt("%.2f", cfg.compass.markov_sigma_deg) + " deg tau " + fmt("%.0f", cfg.compass.markov_tau_s) + " s");
   sim::Simulator(sc, cfg, seed).run([](const sim::TruthSample&) {},
                                     [&](double t, const char* src, std::string_view s) { lw.write(t, src, s); });
-  f.flush();
-  if (!f) throw std::runtime_error("writing '" + path + "' failed");
+  out.commit();
 }
 
 }  // namespace
@@ -132,7 +135,8 @@ int main(int argc, char** argv) {
   app.add_flag("--gst", gst, "the receiver also sends GST");
   app.add_option("--write-log", log_path, "write one seed's timestamped log (first scenario, first effect set) and exit");
   app.add_option("--log-seed", log_seed, "the seed of --write-log");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
+  io::prepare_signals_for_output();
 
   eval::AtSeaOptions opt;
   if (auto c = load_config_or_report(config_path, "at_sea_study", std::cerr)) {
@@ -178,13 +182,13 @@ int main(int argc, char** argv) {
                   sc.description.c_str());
       print_table(results);
       print_criteria(results.front().second, eval::AtSeaCriteria{});
-      std::fflush(stdout);
+      if (!io::flush_stdout("at_sea_study")) return io::kExitFailure;
       std::fprintf(stderr, "at_sea_study: %s: %zu effect set(s) x %d seeds in %.1f s\n", sc.name.c_str(), rows.size(), seeds,
                    runtime);
     }
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // io::Error names the file
     std::cerr << "at_sea_study: " << e.what() << "\n";
-    return 2;
+    return io::kExitFailure;
   }
-  return 0;
+  return io::close_stdout("at_sea_study") ? io::kExitOk : io::kExitFailure;
 }

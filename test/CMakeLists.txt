@@ -39,7 +39,8 @@ foreach(_pair "test_nmea_dump:nmea_dump" "test_fuse_log:fuse_log" "test_simulate
               "test_at_sea_eval:at_sea_study" "test_at_sea_eval:fuse_log"
               "test_programs_fuse_log:fuse_log" "test_programs_simulate:simulate_scenarios"
               "test_programs_exit_codes:fuse_log" "test_programs_exit_codes:nmea_dump"
-              "test_programs_exit_codes:simulate_scenarios" "test_programs_exit_codes:outage_study")
+              "test_programs_exit_codes:simulate_scenarios" "test_programs_exit_codes:outage_study"
+              "test_programs_exit_codes:at_sea_study")
   string(REPLACE ":" ";" _p ${_pair})
   list(GET _p 0 _t)
   list(GET _p 1 _e)

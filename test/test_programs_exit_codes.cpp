@@ -99,6 +99,22 @@ TEST(ExitCodes, OutageStudy) {
                         });
 }
 
+TEST(ExitCodes, AtSeaStudy) {
+  USV_FUSION_REQUIRE_PROGRAM(example_program("at_sea_study"));
+  ScratchDir d("exit_at_sea");
+  check("at_sea_study", {
+                            {{"--help"}, 0, "--seeds"},
+                            {{"--seeds", "0"}, 2, "--seeds"},
+                            {{"--bogus"}, 2, "--bogus"},
+                            {{"--effects", "waves,bogus"}, 2, "bogus"},
+                            {{"--config", kBadConfig}, 2, "appears twice"},
+                            {{"--config", kConfigDir}, 2, "Is a directory"},
+                            {{"--write-log", "/dev/full"}, 1, "cannot write '/dev/full': No space left on device"},
+                            {{"--write-log", d.path().string()}, 1, "Is a directory"},
+                        });
+  EXPECT_TRUE(d.files().empty());
+}
+
 // nmea_dump is the nmea engineer's; its codes follow the same scheme.
 TEST(ExitCodes, NmeaDump) {
   USV_FUSION_REQUIRE_PROGRAM(example_program("nmea_dump"));
