@@ -2,7 +2,9 @@
 // names the path and reason of every failure; same_regular_file sees through symlinks and hard
 // links; run_program passes arguments without a shell.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -153,11 +155,39 @@ TEST(OutputFile, AFileTheUserMayNotWriteIsRefusedNotReplaced) {
   EXPECT_EQ(d.files(), std::vector<std::string>{"protected.csv"});
 }
 
-TEST(OutputFile, NonRegularOutputsAreWrittenInPlace) {
-  io::OutputFile f("/dev/null");
-  f.stream() << "x";
-  f.commit();
+TEST(OutputFile, NonRegularOutputsAndDevicePathsAreWrittenInPlace) {
+  {
+    io::OutputFile f("/dev/null");
+    f.stream() << "x";
+    f.commit();
+  }
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  // /dev/stdout redirected to a file (as "prog --output /dev/stdout >> file" does): appended to that
+  // file, which is neither replaced nor truncated.
+  ScratchDir d("of_dev");
+  const std::string p = (d / "redirected.csv").string();
+  { std::ofstream(p) << "before\n"; }
+  const auto inode = [](const std::string& f) {
+    struct stat st {};
+    ::stat(f.c_str(), &st);
+    return st.st_ino;
+  };
+  const auto ino = inode(p);
+  const int rc = in_child([&] {
+    const int fd = ::open(p.c_str(), O_WRONLY | O_APPEND);
+    if (fd < 0 || ::dup2(fd, 1) < 0) return 2;
+    io::OutputFile f("/dev/stdout");
+    f.stream() << "after\n";
+    f.commit();
+    return 0;
+  });
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(slurp(p), "before\nafter\n");
+  EXPECT_EQ(inode(p), ino);
+  EXPECT_EQ(d.files(), std::vector<std::string>{"redirected.csv"});
+  EXPECT_NE(error_of([] { io::OutputFile f("/dev/usv_fusion_no_such_device"); }).find("No such file or directory"),
+            std::string::npos) << "nothing is created under /dev";
+  EXPECT_FALSE(fs::exists("/dev/usv_fusion_no_such_device"));
 }
 
 TEST(SameFile, SeesThroughLinksAndNotAcrossFiles) {

@@ -9,8 +9,9 @@
 // on any failure, when the OutputFile is destroyed without commit(), and, after
 // prepare_signals_for_output(), on SIGINT, SIGTERM and SIGHUP. A symbolic link is followed (its
 // target is replaced, the link stays); an existing file keeps its permission bits, and one the
-// user may not write is refused (EACCES) rather than replaced. Anything else
-// that is not a directory (a FIFO, /dev/null, /dev/stdout) is written in place.
+// user may not write is refused (EACCES) rather than replaced. Anything else that is not a
+// directory (a FIFO, /dev/null), and any path under /dev/ (/dev/stdout, /dev/fd/N, whatever they
+// lead to), is written in place, appending, and never created.
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -176,8 +177,9 @@ class OutputFile {
     target_ = path_;
     bool exists = ::stat(path_.c_str(), &st) == 0;
     if (exists && S_ISDIR(st.st_mode)) throw Error(write_error(path_, EISDIR));
-    if (exists && !S_ISREG(st.st_mode)) {  // FIFO, character device, socket: in place
-      fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+    const bool device_path = path_.rfind("/dev/", 0) == 0;  // /dev/stdout, /dev/fd/3: what the shell opened
+    if ((exists && !S_ISREG(st.st_mode)) || device_path) {  // FIFO, character device, socket: in place
+      fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
       if (fd_ < 0) throw Error(write_error(path_, errno));
       in_place_ = true;
       buf_.set_fd(fd_);
