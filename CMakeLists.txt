@@ -12,11 +12,27 @@ endif()
 option(USV_FUSION_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(USV_FUSION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(USV_FUSION_BUILD_EXAMPLES "Build the example programs" ON)
+# Robustness builds (issue 13), each in a build folder of its own; see scripts/sanitize.sh,
+# scripts/fuzz.sh, scripts/coverage.sh.
+option(USV_FUSION_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(USV_FUSION_COVERAGE "Instrument everything for gcov line and branch coverage" OFF)
+option(USV_FUSION_BUILD_FUZZERS "Build the libFuzzer targets in test/fuzz/ (needs clang)" OFF)
+option(USV_FUSION_STRICT "The project's own code: -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+if(USV_FUSION_SANITIZE)
+  # -O1 keeps the stacks readable; every report aborts (no recovery), so a test cannot pass over one.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(USV_FUSION_COVERAGE)
+  add_compile_options(--coverage -O0 -g -fno-inline -fprofile-update=atomic)
+  add_link_options(--coverage)
+endif()
 
 # The library: headers only, depends on Eigen.
 add_library(usv_fusion INTERFACE)
@@ -39,6 +55,11 @@ set_target_properties(usv_fusion_sim PROPERTIES EXPORT_NAME sim)
 # Warnings for the project's own programs (not exported).
 add_library(usv_fusion_warnings INTERFACE)
 target_compile_options(usv_fusion_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(USV_FUSION_STRICT)
+  # Only our own headers and programs: Eigen, GoogleTest, yaml-cpp etc. come in as SYSTEM
+  # include directories (imported targets), so their warnings stay silent.
+  target_compile_options(usv_fusion_warnings INTERFACE -Wconversion -Wshadow -Werror)
+endif()
 
 find_package(yaml-cpp QUIET)
 
@@ -51,6 +72,9 @@ endif()
 if(USV_FUSION_BUILD_TESTS)
   include(CTest)
   add_subdirectory(test)
+endif()
+if(USV_FUSION_BUILD_TESTS OR USV_FUSION_BUILD_FUZZERS)
+  add_subdirectory(test/fuzz)
 endif()
 if(USV_FUSION_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# libFuzzer targets (test/fuzz/, issue 13), built with Debian's clang in build-fuzz/ with ASan and UBSan.
+#   ./scripts/fuzz.sh --ci                  every target for FUZZ_SECONDS (default 60) s: what CI runs
+#   ./scripts/fuzz.sh --long HOURS          the long run: HOURS shared among the targets, run one
+#                                           after another (FUZZ_PARALLEL=N runs N at once)
+#   ./scripts/fuzz.sh --runs N              every target until N executions (e.g. 10000000);
+#                                           with --long, whichever comes first
+#   ./scripts/fuzz.sh ... --only nmea,log   a subset of the targets
+# Seeds: test/fuzz/make_corpus.py (../shared/data/nmea/, test/data/, config/, regressions/).
+# The corpus each target grows is kept in build-fuzz/corpus/<target>/ across runs. A crash, hang
+# (> 10 s) or sanitizer report stops that target with its input in build-fuzz/artifacts/<target>/:
+# check it in as test/fuzz/regressions/<target>/<name> and ctest replays it (fuzz_<target>_inputs).
+# Every target's executions and speed are printed at the end; the script fails if any target found
+# something.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH=/usr/bin:$PATH
+BUILD=${BUILD:-build-fuzz}
+JOBS=${JOBS:-$(nproc)}
+mode="" hours="" runs="" only=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --ci) mode=ci ;;
+    --long) mode=long; hours=${2:?--long needs HOURS}; shift ;;
+    --runs) [ -n "$mode" ] || mode=runs; runs=${2:?--runs needs N}; shift ;;
+    --only) only=${2:?--only needs a list}; shift ;;
+    *) echo "usage: $0 --ci | --long HOURS | --runs N [--only t1,t2]" >&2; exit 2 ;;
+  esac
+  shift
+done
+[ -n "$mode" ] || { echo "usage: $0 --ci | --long HOURS | --runs N [--only t1,t2]" >&2; exit 2; }
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+  -DUSV_FUSION_BUILD_FUZZERS=ON -DUSV_FUSION_BUILD_TESTS=OFF -DUSV_FUSION_BUILD_EXAMPLES=OFF \
+  -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+targets=()
+for t in nmea log replay config control; do
+  if [ -n "$only" ] && [[ ",$only," != *",$t,"* ]]; then continue; fi
+  # A target is built only when its code exists (control: the daemon's src/usv_fusiond/command.hpp).
+  if ninja -C "$BUILD" -t targets all 2>/dev/null | grep -q "^fuzz_$t:"; then targets+=("$t"); fi
+done
+[ ${#targets[@]} -gt 0 ] || { echo "fuzz: no targets" >&2; exit 2; }
+t0=$(date +%s)
+ninja -C "$BUILD" -j"$JOBS" "${targets[@]/#/fuzz_}"
+echo "fuzz: build took $(( $(date +%s) - t0 )) s"
+
+rm -rf "$BUILD/seeds"
+/usr/bin/python3 test/fuzz/make_corpus.py "$BUILD/seeds"
+
+# Longest input per target: long enough for a few seconds of a dense log, short enough to stay fast.
+max_len() { case "$1" in replay) echo 3072 ;; control) echo 1024 ;; *) echo 4096 ;; esac; }
+
+export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+run_one() {  # target
+  local t=$1
+  mkdir -p "$BUILD/corpus/$t" "$BUILD/artifacts/$t" "$BUILD/logs"
+  local log="$BUILD/logs/$t.log" start rc=0
+  start=$(date +%s)
+  "$BUILD/test/fuzz/fuzz_$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" "${limit[@]}" -max_len="$(max_len "$t")" \
+    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t/" >"$log" 2>&1 || rc=$?
+  local secs=$(( $(date +%s) - start ))
+  local execs cov
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*')
+  [ -n "$execs" ] || execs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
+  local found
+  found=$(ls "$BUILD/artifacts/$t" 2>/dev/null | wc -l)
+  printf 'fuzz: %-8s %12s executions in %6d s (%s/s), coverage %s, corpus %d, exit %d, artifacts %d\n' \
+    "$t" "${execs:-?}" "$secs" "$(( ${execs:-0} / (secs > 0 ? secs : 1) ))" "${cov:-?}" \
+    "$(ls "$BUILD/corpus/$t" | wc -l)" "$rc" "$found" | tee -a "$BUILD/logs/summary.txt"
+  if [ "$rc" -ne 0 ]; then
+    echo "fuzz: $t FAILED; the last lines of $log:"
+    tail -40 "$log"
+    return 1
+  fi
+}
+
+limit=()
+case "$mode" in
+  ci) limit=(-max_total_time="${FUZZ_SECONDS:-60}") ;;
+  long) limit=(-max_total_time="$(awk -v h="$hours" -v n="${#targets[@]}" -v p="${FUZZ_PARALLEL:-1}" \
+                 'BEGIN { printf "%d", h * 3600 * p / n }')") ;;
+esac
+[ -z "$runs" ] || limit+=(-runs="$runs")
+mkdir -p "$BUILD/logs"
+echo "fuzz: $mode run of ${targets[*]} (${limit[*]}) on $(date -u +%Y-%m-%dT%H:%MZ)" | tee -a "$BUILD/logs/summary.txt"
+failed=0
+if [ "${FUZZ_PARALLEL:-1}" -gt 1 ]; then
+  pids=()
+  for t in "${targets[@]}"; do
+    run_one "$t" & pids+=($!)
+    while [ "$(jobs -rp | wc -l)" -ge "$FUZZ_PARALLEL" ]; do sleep 5; done
+  done
+  for p in "${pids[@]}"; do wait "$p" || failed=1; done
+else
+  for t in "${targets[@]}"; do run_one "$t" || failed=1; done
+fi
+[ "$failed" -eq 0 ] && echo "fuzz: all targets clean" || echo "fuzz: FOUND PROBLEMS (see above)"
+exit "$failed"

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The whole test suite a second time, under AddressSanitizer + UndefinedBehaviorSanitizer
+# (issue 13), in its own build folder build-asan/. Any report aborts the test that made it.
+#   ./scripts/sanitize.sh            configure, build everything, run ctest
+#   ./scripts/sanitize.sh -R engine  extra arguments go to ctest
+# Needs what scripts/setup.sh installs. JOBS (default: nproc) sets the build parallelism.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH=/usr/bin:$PATH
+BUILD=${BUILD:-build-asan}
+JOBS=${JOBS:-$(nproc)}
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+
+# Debug: assertions (ours and Eigen's) stay on; the option adds -O1 -g and the sanitizers.
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON \
+  -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+t0=$(date +%s)
+ninja -C "$BUILD" -j"$JOBS"
+t1=$(date +%s)
+echo "sanitize: build took $((t1 - t0)) s"
+
+export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1
+export UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1
+ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" "$@"
+t2=$(date +%s)
+echo "sanitize: ctest took $((t2 - t1)) s"

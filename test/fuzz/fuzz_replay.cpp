@@ -1,0 +1,52 @@
+// Fuzz target: fuse_log's path end to end (replay.hpp): log text -> LogReader -> SampleDecoder ->
+// FusionEngine -> NavState on a 10 Hz grid. Invariants checked (a failure aborts):
+//   - every NavState emitted is finite (every field and the covariance), its covariance symmetric
+//     with a non-negative diagonal, its heading in [0, 360);
+//   - the engine accounts for every sample it was given: counters().samples() equals the samples
+//     the replay pushed;
+//   - state_at() beyond the end is finite too.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <sstream>
+#include <string>
+
+#include <usv_fusion/engine.hpp>
+#include <usv_fusion/replay.hpp>
+
+#include "fuzz_check.hpp"
+
+using namespace usv_fusion;
+
+namespace {
+void check_state(const NavState& s) {
+  const double v[] = {s.t, s.lat_deg, s.lon_deg, s.east_m, s.north_m, s.ve_mps, s.vn_mps, s.yaw_rad, s.heading_deg,
+                      s.std_east_m, s.std_north_m, s.std_ve_mps, s.std_vn_mps, s.std_heading_deg, s.origin_lat_deg,
+                      s.origin_lon_deg, s.yaw_rate_bias_rps};
+  for (double x : v) FUZZ_CHECK(std::isfinite(x));
+  FUZZ_CHECK(s.covariance.allFinite() && s.accel_bias_mps2.allFinite());
+  if (s.flags & kNavInitialised) {
+    FUZZ_CHECK((s.covariance - s.covariance.transpose()).cwiseAbs().maxCoeff() <=
+               1e-9 * (1.0 + s.covariance.cwiseAbs().maxCoeff()));
+    FUZZ_CHECK((s.covariance.diagonal().array() >= 0.0).all());
+    FUZZ_CHECK(s.heading_deg >= 0.0 && s.heading_deg < 360.0);
+  }
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::istringstream in{std::string(reinterpret_cast<const char*>(data), size)};
+  FusionEngine engine;
+  Replay<FusionEngine> replay(engine, 10.0);
+  std::uint64_t states = 0;
+  auto on_state = [&](const NavState& s) {
+    check_state(s);
+    ++states;
+  };
+  replay.feed_log(in, on_state);
+  replay.finish(on_state);
+  FUZZ_CHECK(replay.counters().outputs == states);
+  FUZZ_CHECK(engine.counters().samples() == replay.counters().samples);
+  if (engine.initialised()) check_state(engine.state_at(engine.time() + 0.5));
+  return 0;
+}
