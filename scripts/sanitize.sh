@@ -3,6 +3,7 @@
 # (issue 13), in its own build folder build-asan/. Any report aborts the test that made it.
 #   ./scripts/sanitize.sh            configure, build everything, run ctest
 #   ./scripts/sanitize.sh -R engine  extra arguments go to ctest
+#   TARGETS="test_log fuzz_log_inputs" ./scripts/sanitize.sh -R log   build only those targets
 # Needs what scripts/setup.sh installs. JOBS (default: nproc) sets the build parallelism.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,7 +17,8 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON \
   -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 t0=$(date +%s)
-ninja -C "$BUILD" -j"$JOBS"
+# shellcheck disable=SC2086
+ninja -C "$BUILD" -j"$JOBS" ${TARGETS:-}
 t1=$(date +%s)
 echo "sanitize: build took $((t1 - t0)) s"
 

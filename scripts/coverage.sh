@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Line and branch coverage of include/ and src/ by the whole test suite (issue 13), with gcovr,
+# in its own build folder build-cov/ (gcc --coverage -O0).
+#   ./scripts/coverage.sh            configure, build, run ctest, report
+#   ./scripts/coverage.sh --report   report again from the last run's data
+# Prints the totals for include/ + src/ and for the core (include/usv_fusion/ outside sim/ and
+# eval/), the files of the core by line coverage (worst first), and writes
+# build-cov/coverage/index.html (per line) and build-cov/coverage/summary.json.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH=/usr/bin:$PATH
+BUILD=${BUILD:-build-cov}
+JOBS=${JOBS:-$(nproc)}
+root=$(pwd)
+if [ "${1:-}" != "--report" ]; then
+  launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_COVERAGE=ON \
+    -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+  ninja -C "$BUILD" -j"$JOBS"
+  find "$BUILD" -name '*.gcda' -delete
+  ctest --test-dir "$BUILD" -j"$JOBS" --output-on-failure || echo "coverage: some tests failed (coverage still reported)"
+fi
+mkdir -p "$BUILD/coverage"
+common=(--root "$root" --object-directory "$BUILD" --exclude-unreachable-branches --exclude-throw-branches
+        --exclude-lines-by-pattern '.*(assert|ADD_FAILURE|std::abort)\(.*')
+echo "coverage: include/ and src/"
+gcovr "${common[@]}" --filter "$root/include/" --filter "$root/src/" --txt-summary --print-summary \
+  --html-details "$BUILD/coverage/index.html" --json-summary-pretty --json-summary "$BUILD/coverage/summary.json" \
+  --txt "$BUILD/coverage/all.txt" >/dev/null
+tail -n 4 "$BUILD/coverage/all.txt" | head -n 3
+gcovr "${common[@]}" --filter "$root/include/" --filter "$root/src/" --branches --txt "$BUILD/coverage/branches.txt" >/dev/null
+echo "coverage: branches (include/ and src/): $(tail -n 2 "$BUILD/coverage/branches.txt" | head -n 1)"
+echo "coverage: core, include/usv_fusion/ outside sim/ and eval/"
+gcovr "${common[@]}" --filter "$root/include/usv_fusion/" --exclude "$root/include/usv_fusion/sim/" \
+  --exclude "$root/include/usv_fusion/eval/" --sort-percentage --txt "$BUILD/coverage/core.txt" >/dev/null
+cat "$BUILD/coverage/core.txt"
+gcovr "${common[@]}" --filter "$root/include/usv_fusion/" --exclude "$root/include/usv_fusion/sim/" \
+  --exclude "$root/include/usv_fusion/eval/" --branches --txt "$BUILD/coverage/core_branches.txt" >/dev/null
+echo "coverage: core branches: $(tail -n 2 "$BUILD/coverage/core_branches.txt" | head -n 1)"
