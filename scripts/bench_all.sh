@@ -7,6 +7,9 @@
 #         both parse (the crate knows neither HDG nor VNYMR);
 #       our paper UKF          vs FilterPy 2.0.0 (PyPI) on the same model, noise and steps;
 #   - fuse_log end to end on a large generated log, in sentences per second.
+# Rates are per CPU second of the process (Google Benchmark's default; the peers measure their
+# own process CPU time), so other work on the machine does not tilt the ratios; wall-clock
+# figures are kept in the JSON too.
 #   ./scripts/bench_all.sh [REPETITIONS]      (default 10) -> build-peers/results/bench_all.json
 # Builds in build-bench/ (Release); the Rust harness and a Python venv live in build-peers/.
 # Nothing fetched is kept in the tree. Needs cargo and network access to crates.io and PyPI once.
@@ -62,11 +65,9 @@ echo "bench_all: FilterPy"
 echo "bench_all: fuse_log end to end"
 lines=$(wc -l < "$PEERS/data/fuse_log.log")
 : > "$OUT/fuse_log_times.txt"
-for _ in $(seq "$REPS"); do
-  s=$(date +%s.%N)
-  "$BUILD/examples/fuse_log" --input "$PEERS/data/fuse_log.log" --output "$PEERS/fuse_log.csv" 2> "$PEERS/fuse_log.summary"
-  e=$(date +%s.%N)
-  echo "$s $e" >> "$OUT/fuse_log_times.txt"
+for _ in $(seq "$REPS"); do  # wall, user and system seconds of each run
+  /usr/bin/time -f "%e %U %S" -a -o "$OUT/fuse_log_times.txt" \
+    "$BUILD/examples/fuse_log" --input "$PEERS/data/fuse_log.log" --output "$PEERS/fuse_log.csv" 2> "$PEERS/fuse_log.summary"
 done
 
 /usr/bin/python3 bench/peers/summarize.py "$OUT" "$lines" "$cargo_pkgid" > "$OUT/bench_all.md"

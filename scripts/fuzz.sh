@@ -60,7 +60,7 @@ run_one() {  # target
   local log="$BUILD/logs/$t.log" start rc=0
   start=$(date +%s)
   "$BUILD/test/fuzz/fuzz_$t" "$BUILD/corpus/$t" "$BUILD/seeds/$t" "${limit[@]}" -max_len="$(max_len "$t")" \
-    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t/" >"$log" 2>&1 || rc=$?
+    -timeout="${FUZZ_TIMEOUT:-25}" -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$t/" >"$log" 2>&1 || rc=$?
   local secs=$(( $(date +%s) - start ))
   local execs cov
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)

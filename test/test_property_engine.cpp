@@ -6,10 +6,15 @@
 //   - EngineCounters::samples() equals the number of samples pushed, for any sequence: the same
 //     voyages, and samples of arbitrary values (NaN, inf, huge, negative, any time);
 // for the product's engine (8 states) and the paper's (5 states).
+// Two engines' worth of fixed-size Eigen at -O3 takes long to compile and gains nothing here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("O1")
+#endif
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
@@ -159,6 +164,7 @@ template <class Engine> void accepted_samples_property(int cases) {
     initialised_cases += was_initialised ? 1 : 0;
   });
   // The property is not vacuous: most voyages get the engine going.
+  std::printf("%d of %d voyages initialised the engine\n", initialised_cases, total);
   EXPECT_GE(initialised_cases, total / 2) << initialised_cases << " of " << total << " voyages initialised";
 }
 

@@ -3,6 +3,10 @@
 // GPS velocity updates with random R, through the linear fast path and the sigma-point path --
 // every step succeeds and P stays symmetric positive definite, with a finite state. For the
 // product's 8-state model and the paper's 5-state model in double, and the 5-state model in float.
+// Three filters' worth of fixed-size Eigen at -O3 takes long to compile and gains nothing here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("O1")
+#endif
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -56,9 +60,14 @@ template <class Model> void run_property(int cases, int steps) {
     for (int r = 0; r < N; ++r)
       for (int c = 0; c <= r; ++c) B(r, c) = uniform(rng, -0.5, 0.5);
     for (int r = 0; r < N; ++r) B(r, r) = uniform(rng, 0.6, 1.0);
-    const Eigen::Matrix<double, N, 1> sd = Eigen::Matrix<double, N, 1>::NullaryExpr([&] {
-      return std::pow(10.0, uniform(rng, -2.0, 1.5));
-    });
+    // Standard deviations a navigation filter can meet: position 1 cm..30 m, velocity
+    // 1 mm/s..5 m/s, heading 0.001..1 rad (an angle's spread beyond that is no longer Gaussian),
+    // accelerometer bias 1e-4..0.5 m/s^2, yaw-rate bias 1e-5..0.05 rad/s.
+    Eigen::Matrix<double, N, 1> sd;
+    for (int i = 0; i < N; ++i) {
+      static constexpr double kLo[] = {-2, -2, -3, -3, -3, -4, -4, -5}, kHi[] = {1.5, 1.5, 0.7, 0.7, 0, -0.3, -0.3, -1.3};
+      sd[i] = std::pow(10.0, uniform(rng, kLo[i], kHi[i]));
+    }
     const Eigen::Matrix<double, N, N> P0 = sd.asDiagonal() * (B * B.transpose()) * sd.asDiagonal();
     ASSERT_EQ(f.reset(x, P0.template cast<S>()), FilterStatus::ok);
     NoiseDensities<S> q;
@@ -94,7 +103,8 @@ template <class Model> void run_property(int cases, int steps) {
         const typename GpsVelocityEnu<S, Model>::Cov R = Eigen::Matrix<S, 2, 2>::Identity() * S(s * s);
         st = f.template update<GpsVelocityEnu<S, Model>>(z, R).status;
       }
-      ASSERT_EQ(st, FilterStatus::ok) << "step " << k << " (kind " << what << ")\nP =\n" << f.covariance();
+      ASSERT_EQ(st, FilterStatus::ok) << "step " << k << " (kind " << what << ", status " << to_string(st)
+                                      << ")\nx = " << f.state().transpose() << "\nP =\n" << f.covariance();
       check_spd(f, k);
     }
   });

@@ -6,7 +6,8 @@ bench_peer_ukf. Sigma points: MerweScaledSigmaPoints(alpha=1, beta=2, kappa=0), 
 defaults, with heading-aware residual / mean hooks and sigma points regenerated before each update
 (as scripts/make_ukf_reference.py does for test_ukf_filterpy).
     filterpy_ukf.py STEPS_CSV REPETITIONS
-Prints one JSON object: steps, steps per second of every repetition, and the final state."""
+Prints one JSON object: steps, steps per CPU second (time.process_time) of every repetition,
+and the final state."""
 import json
 import math
 import sys
@@ -104,7 +105,8 @@ def run(x0, P0, steps):
     for tag, v in steps:
         if tag == "p":
             dt, ax, ay, w = v
-            ukf.predict(dt=dt, fx_args=((ax, ay, w),), Q=process_noise(dt))
+            ukf.Q = process_noise(dt)
+            ukf.predict(dt=dt, u=(ax, ay, w))
         else:
             # the paper's eqs. 15-17: sigma points from the current (x, P) before each update
             ukf.sigmas_f = ukf.points_fn.sigma_points(ukf.x, ukf.P)
@@ -122,9 +124,9 @@ def main():
     x0, P0, steps = load(path)
     rates, x = [], None
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         x = run(x0, P0, steps)
-        rates.append(len(steps) / (time.perf_counter() - t0))
+        rates.append(len(steps) / (time.process_time() - t0))
     print(json.dumps({"file": path, "steps": len(steps), "filterpy": filterpy.__version__,
                       "steps_per_s": [round(r, 1) for r in rates], "final_x": [float(a) for a in x]}))
 

@@ -1,11 +1,11 @@
 // make_stream: the inputs every peer benchmark reads (issue 13), from the library's own simulator
 // (scenario 2, seed 1: GGA + RMC at 1 Hz, HDG at 10 Hz, VNYMR at 50 Hz, receive-time order).
-//   make_stream OUT_DIR [SECONDS] [LOG_SEEDS]
+//   make_stream OUT_DIR [SECONDS] [LOG_SEEDS] [UKF_SECONDS]
 // writes, in OUT_DIR:
 //   mixed.nmea     the first SECONDS (default 600) s of the stream as raw NMEA, CR LF endings
 //   common.nmea    the GGA and RMC sentences of the whole run: the types both our decoder and the
 //                  Rust nmea crate parse (the crate has no HDG and no VectorNav VNYMR)
-//   ukf_steps.csv  the paper's 5-state UKF driven by the first SECONDS s: one line per step,
+//   ukf_steps.csv  the paper's 5-state UKF driven by the first UKF_SECONDS (default 120) s: one line per step,
 //                  "p,dt,ax,ay,w" (predict), "g,east,north" (GPS position), "c,yaw" (compass), after
 //                  "x0,..." and "P0,..." (initial state and diagonal covariance)
 //   fuse_log.log   LOG_SEEDS (default 8) whole runs of scenario 2 (seeds 1..N) as one timestamped log,
@@ -26,12 +26,13 @@ using namespace usv_fusion;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: make_stream OUT_DIR [SECONDS] [LOG_SEEDS]\n";
+    std::cerr << "usage: make_stream OUT_DIR [SECONDS] [LOG_SEEDS] [UKF_SECONDS]\n";
     return 2;
   }
   const std::string dir = argv[1];
   const double seconds = argc > 2 ? std::stod(argv[2]) : 600.0;
   const int seeds = argc > 3 ? std::stoi(argv[3]) : 8;
+  const double ukf_seconds = argc > 4 ? std::stod(argv[4]) : 120.0;
   const sim::Scenario sc = sim::scenario2();
   sim::SimConfig cfg;
   cfg.truth_lat_lon = false;
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
     if (t > seconds) return;
     mixed << s << "\r\n";
     ++n_mixed;
+    if (t > ukf_seconds) return;
     const nmea::DecodeResult r = dec.decode(s, t);
     for (int i = 0; i < r.count; ++i) {
       const SensorSample& x = r.samples[static_cast<std::size_t>(i)];

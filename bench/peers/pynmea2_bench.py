@@ -2,7 +2,7 @@
 """Peer benchmark (issue 13): pynmea2 on a file of NMEA sentences.
     pynmea2_bench.py FILE REPETITIONS
 Each repetition parses every line with pynmea2.parse(check=True), over and over for at least
-0.3 s, and records sentences per second. Prints one JSON object like the Rust harness's."""
+0.3 s of CPU time, and records sentences per CPU second (time.process_time). Prints one JSON object like the Rust harness's."""
 import json
 import sys
 import time
@@ -24,7 +24,7 @@ def main():
     rates = []
     for _ in range(reps):
         n = 0
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         while True:
             for l in lines:
                 try:
@@ -32,9 +32,9 @@ def main():
                 except pynmea2.ParseError:
                     pass
                 n += 1
-            if time.perf_counter() - t0 >= 0.3:
+            if time.process_time() - t0 >= 0.3:
                 break
-        rates.append(n / (time.perf_counter() - t0))
+        rates.append(n / (time.process_time() - t0))
     print(json.dumps({"file": path, "lines": len(lines), "parsed": ok, "errors": errors,
                       "version": pynmea2.version, "sentences_per_s": [round(r, 1) for r in rates]}))
 

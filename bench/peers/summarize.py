@@ -64,13 +64,15 @@ def main():
         key = "sentences_per_s" if "sentences_per_s" in r else "steps_per_s"
         r["rate"] = mmm(r[key])
         res["peers"][name] = r
-    times = []
+    wall, cpu = [], []
     with open(os.path.join(d, "fuse_log_times.txt")) as f:
         for line in f:
-            s, e = map(float, line.split())
-            times.append(e - s)
-    res["fuse_log"] = {"lines": fuse_lines, "seconds": mmm(times),
-                       "sentences_per_s": mmm([fuse_lines / t for t in times])}
+            w, u, s = map(float, line.split())
+            wall.append(w)
+            cpu.append(u + s)
+    res["fuse_log"] = {"lines": fuse_lines, "wall_seconds": mmm(wall), "cpu_seconds": mmm(cpu),
+                       "sentences_per_s": mmm([fuse_lines / t for t in cpu]),
+                       "sentences_per_wall_s": mmm([fuse_lines / t for t in wall])}
 
     ours_dec = res["ours"]["bench_peer_decoder"]
     ours_mixed = ours_dec["BM_PeerDecoderMixed"]["items_per_second"]["median"]
@@ -111,7 +113,8 @@ def main():
     print(row("pynmea2, GGA + RMC", P["pynmea2_common"]["rate"], "M sentences/s", 1e-6))
     print(row("our paper UKF, %d steps" % P["filterpy"]["steps"], res["ours"]["bench_peer_ukf"]["BM_PeerUkfSteps"]["items_per_second"], "M steps/s", 1e-6))
     print(row("FilterPy %s UKF, same steps" % P["filterpy"]["filterpy"], P["filterpy"]["rate"], "k steps/s", 1e-3))
-    print(row("fuse_log end to end, %d lines" % fuse_lines, res["fuse_log"]["sentences_per_s"], "M sentences/s", 1e-6))
+    print(row("fuse_log end to end, %d lines, per CPU second" % fuse_lines, res["fuse_log"]["sentences_per_s"], "M sentences/s", 1e-6))
+    print(row("fuse_log end to end, per wall second", res["fuse_log"]["sentences_per_wall_s"], "M sentences/s", 1e-6))
     print("\n| ratio (medians) | value |\n|---|---|")
     for k, v in res["ratios"].items():
         print("| %s | %.2f |" % (k, v))

@@ -4,7 +4,11 @@
 //     with a non-negative diagonal, its heading in [0, 360);
 //   - the engine accounts for every sample it was given: counters().samples() equals the samples
 //     the replay pushed;
-//   - state_at() beyond the end is finite too.
+//   - state_at() beyond the end is finite too;
+//   - no state is emitted for a time the engine never reached: every emitted t is at most the
+//     latest time the engine accepted plus one output period (a line whose time the engine
+//     dropped -- a far jump not confirmed -- must not move the output grid).
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -37,15 +41,26 @@ void check_state(const NavState& s) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in{std::string(reinterpret_cast<const char*>(data), size)};
   FusionEngine engine;
-  Replay<FusionEngine> replay(engine, 10.0);
+  constexpr double kRate = 10.0;
+  Replay<FusionEngine> replay(engine, kRate);
   std::uint64_t states = 0;
+  double latest_emitted = -INFINITY, latest_engine = -INFINITY;
   auto on_state = [&](const NavState& s) {
     check_state(s);
+    latest_emitted = std::max(latest_emitted, s.t);
     ++states;
   };
-  replay.feed_log(in, on_state);
+  // Replay::feed_log's loop, with the engine's time noted after every line.
+  LogReader reader(in);
+  LogLine line;
+  while (reader.next(line)) {
+    if (line.error != LogError::none || !line.t) continue;
+    replay.feed(*line.t, line.sentence, on_state);
+    if (std::isfinite(engine.time())) latest_engine = std::max(latest_engine, engine.time());
+  }
   replay.finish(on_state);
   FUZZ_CHECK(replay.counters().outputs == states);
+  if (states > 0) FUZZ_CHECK(latest_emitted <= latest_engine + 1.0 / kRate + 1e-9);
   FUZZ_CHECK(engine.counters().samples() == replay.counters().samples);
   if (engine.initialised()) check_state(engine.state_at(engine.time() + 0.5));
   return 0;

@@ -1,9 +1,18 @@
 //! Peer benchmark (issue 13): the crates.io `nmea` crate on a file of NMEA sentences.
 //!     usv_peer_nmea FILE REPETITIONS
 //! Each repetition splits the file into lines and calls nmea::parse_str on every line, over and
-//! over for at least 0.3 s, and records sentences per second. Prints one JSON object: how many
-//! lines the crate parsed, reported unsupported or rejected, and the rate of every repetition.
-use std::time::Instant;
+//! over for at least 0.3 s of this process's CPU time, and records sentences per CPU second (as
+//! Google Benchmark does for ours, so a loaded machine does not tilt the ratio). Prints one JSON
+//! object: how many lines the crate parsed, reported unsupported or rejected, and the rate of
+//! every repetition.
+
+/// This process's CPU time [s].
+fn cpu_seconds() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes the timespec it is given.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -24,7 +33,7 @@ fn main() {
     }
     let mut rates = Vec::with_capacity(reps);
     for _ in 0..reps {
-        let t0 = Instant::now();
+        let t0 = cpu_seconds();
         let mut n = 0usize;
         loop {
             for l in text.lines() {
@@ -35,11 +44,11 @@ fn main() {
                 std::hint::black_box(&r);
                 n += 1;
             }
-            if t0.elapsed().as_secs_f64() >= 0.3 {
+            if cpu_seconds() - t0 >= 0.3 {
                 break;
             }
         }
-        rates.push(n as f64 / t0.elapsed().as_secs_f64());
+        rates.push(n as f64 / (cpu_seconds() - t0));
     }
     let rates: Vec<String> = rates.iter().map(|r| format!("{:.1}", r)).collect();
     println!(
