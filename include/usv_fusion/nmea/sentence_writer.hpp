@@ -264,4 +264,32 @@ inline std::string_view write_vnymr(SentenceWriter& w, const VnymrData& d) {
   return w.finish();
 }
 
+/// HDT: true heading [deg, 0..360), one decimal by default.
+struct HdtData {
+  std::string_view talker = "HE";
+  double heading_true_deg = 0.0;
+  int decimals = 1;
+};
+
+inline std::string_view write_hdt(SentenceWriter& w, const HdtData& d) {
+  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'H', d.talker.size() > 1 ? d.talker[1] : 'E', 'H', 'D', 'T', 0};
+  return w.begin(std::string_view(addr, 5)).fixed(d.heading_true_deg, d.decimals).character('T').finish();
+}
+
+/// VTG (NMEA 2.3 form): true course over ground, speed in knots and km/h, FAA mode. The magnetic
+/// course is left empty (it is not known to a writer that has no variation).
+struct VtgData {
+  std::string_view talker = "GP";
+  double cog_true_deg = 0.0;   // [0, 360)
+  double sog_mps = 0.0;
+  char mode = 'A';             // A autonomous, D differential, E estimated, N not valid
+};
+
+inline std::string_view write_vtg(SentenceWriter& w, const VtgData& d) {
+  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'V', 'T', 'G', 0};
+  return w.begin(std::string_view(addr, 5)).fixed(d.cog_true_deg, 2).character('T').empty().character('M')
+      .fixed(d.sog_mps * kKnotsPerMps, 3).character('N').fixed(d.sog_mps * 3.6, 3).character('K')
+      .character(d.mode).finish();
+}
+
 }  // namespace usv_fusion::nmea
