@@ -43,3 +43,20 @@ foreach(_pair "test_nmea_dump:nmea_dump" "test_fuse_log:fuse_log" "test_simulate
     add_dependencies(${_t} ${_e})
   endif()
 endforeach()
+
+# The on-board daemon's suites (test_daemon_*): its parsers live in src/, and the end-to-end and
+# fault tests run the daemon, the emulator, the control client and fuse_log.
+if(TARGET usv_fusiond)
+  foreach(_src ${_test_sources})
+    get_filename_component(_name ${_src} NAME_WE)
+    if(_name MATCHES "^test_daemon_")
+      target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+      add_dependencies(${_name} usv_fusiond)
+      foreach(_e sensor_emulator control_client fuse_log)
+        if(TARGET ${_e})
+          add_dependencies(${_name} ${_e})
+        endif()
+      endforeach()
+    endif()
+  endforeach()
+endif()

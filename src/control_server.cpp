@@ -1,0 +1,347 @@
+// The command response task (PL4): control clients, their commands and their streams.
+#include "usv_fusiond/control_server.hpp"
+
+#include <boost/asio/post.hpp>
+#include <boost/asio/write.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "usv_fusiond/clock.hpp"
+#include "usv_fusiond/command.hpp"
+#include "usv_fusiond/line_assembler.hpp"
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+
+namespace usv_fusiond {
+
+namespace {
+
+/// Compares without an early exit, so the time taken does not reveal how much of a token matched.
+bool same_token(std::string_view given, std::string_view token) {
+  if (token.empty()) return false;
+  unsigned diff = given.size() == token.size() ? 0u : 1u;
+  for (std::size_t i = 0; i < given.size(); ++i)
+    diff |= static_cast<unsigned>(static_cast<unsigned char>(given[i]) ^ static_cast<unsigned char>(token[i % token.size()]));
+  return diff == 0;
+}
+
+enum class CloseReason { quit, peer, error, slow, idle, auth, shutdown };
+
+}  // namespace
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(ControlServer& server, tcp::socket socket, std::size_t slot)
+      : srv_(server), socket_(std::move(socket)), slot_(slot), lines_(server.opt_.max_line) {
+    pending_.reserve(server.opt_.client_buffer);
+    inflight_.reserve(server.opt_.client_buffer);
+    last_input_ns_ = mono_ns();
+    authenticated_ = server.opt_.token.empty();
+  }
+
+  void start() { read(); }
+
+  StreamFormat format() const { return format_; }
+  bool streaming() const { return format_ != StreamFormat::off; }
+  bool closed() const { return closed_; }
+
+  /// Queues bytes for the client; a client whose queue would exceed its bound is dropped.
+  void send(std::string_view text) {
+    if (closed_) return;
+    if (pending_.size() + inflight_.size() + text.size() > srv_.opt_.client_buffer) {
+      close(CloseReason::slow);
+      return;
+    }
+    pending_.append(text.data(), text.size());
+    flush();
+  }
+
+  void reply(std::string_view text) {
+    send(text);
+    send("\n");
+  }
+
+  void close(CloseReason why) {
+    if (closed_) return;
+    closed_ = true;
+    NetStats& n = srv_.pipe_.netstats;
+    switch (why) {
+      case CloseReason::slow: n.dropped_slow.add(); break;
+      case CloseReason::idle: n.timed_out.add(); break;
+      case CloseReason::auth: n.auth_drops.add(); break;
+      default: n.closed.add(); break;
+    }
+    boost::system::error_code ec;
+    socket_.shutdown(tcp::socket::shutdown_both, ec);
+    socket_.close(ec);
+    srv_.release(slot_);
+  }
+
+  /// Periodic check (the server's sweep).
+  void check(std::int64_t now) {
+    if (closed_) return;
+    if (writing_ && now - write_start_ns_ > s_to_ns(srv_.opt_.write_timeout_s)) return close(CloseReason::slow);
+    if (!streaming() && !writing_ && now - last_input_ns_ > s_to_ns(srv_.opt_.idle_timeout_s)) return close(CloseReason::idle);
+  }
+
+ private:
+  void read() {
+    auto self = shared_from_this();
+    socket_.async_read_some(asio::buffer(rbuf_), [self](const boost::system::error_code& ec, std::size_t n) {
+      self->on_read(ec, n);
+    });
+  }
+
+  void on_read(const boost::system::error_code& ec, std::size_t n) {
+    if (closed_) return;
+    const std::int64_t start = mono_ns();
+    if (ec) return close(ec == asio::error::eof ? CloseReason::peer : CloseReason::error);
+    last_input_ns_ = start;
+    lines_.feed(std::string_view(rbuf_.data(), n), [this](std::string_view line, bool too_long) {
+      if (!closed_ && !quitting_) handle(line, too_long);
+    });
+    srv_.pipe_.tasks[kTaskCommand].record(start, start, mono_ns());
+    if (!closed_ && !quitting_) read();
+  }
+
+  void handle(std::string_view line, bool too_long) {
+    NetStats& n = srv_.pipe_.netstats;
+    if (too_long) {
+      n.commands.add();
+      n.errors.add();
+      n.too_long.add();
+      return reply("ERR too_long");
+    }
+    Command c;
+    const CommandError e = parse_command(line, c);
+    if (e == CommandError::empty) return;  // a blank line is not a command
+    n.commands.add();
+    if (e != CommandError::none) {
+      n.errors.add();
+      std::string r = "ERR ";
+      r += to_string(e);
+      return reply(r);
+    }
+    if (!authenticated_ && c.verb != Verb::auth) {
+      n.errors.add();
+      return reply("ERR auth");
+    }
+    Pipeline& p = srv_.pipe_;
+    switch (c.verb) {
+      case Verb::auth:
+        if (srv_.opt_.token.empty()) return reply("OK no token required");
+        if (same_token(c.token, srv_.opt_.token)) {
+          authenticated_ = true;
+          return reply("OK authenticated");
+        }
+        n.errors.add();
+        n.auth_failures.add();
+        authenticated_ = false;
+        reply("ERR auth");
+        if (++auth_failures_ >= srv_.opt_.max_auth_failures) finish(CloseReason::auth);
+        return;
+      case Verb::start:
+        if (!p.acquiring.exchange(true)) {
+          p.starts.fetch_add(1);
+          return reply("OK started");
+        }
+        return reply("OK already started");
+      case Verb::stop:
+        if (p.acquiring.exchange(false)) {
+          p.stops.fetch_add(1);
+          return reply("OK stopped");
+        }
+        return reply("OK already stopped");
+      case Verb::status: return reply("OK " + srv_.status_json_());
+      case Verb::get: return reply("OK " + srv_.state_json_());
+      case Verb::stream: {
+        format_ = c.format;
+        p.subscriptions[slot_].store(pack_subscription(c.format, c.hz, ++srv_.generation_), std::memory_order_release);
+        char r[64];
+        if (c.format == StreamFormat::off) std::snprintf(r, sizeof r, "OK stream off");
+        else if (c.hz > 0) std::snprintf(r, sizeof r, "OK stream %s %g", to_string(c.format), c.hz);
+        else std::snprintf(r, sizeof r, "OK stream %s", to_string(c.format));
+        return reply(r);
+      }
+      case Verb::quit:
+        reply("OK bye");
+        return finish(CloseReason::quit);
+    }
+  }
+
+  /// Stops reading and streaming, and closes once everything queued has been written.
+  void finish(CloseReason why) {
+    quitting_ = true;
+    finish_reason_ = why;
+    format_ = StreamFormat::off;
+    srv_.pipe_.subscriptions[slot_].store(0, std::memory_order_release);
+    if (!writing_ && pending_.empty()) close(why);
+  }
+
+  void flush() {
+    if (closed_ || writing_ || pending_.empty()) return;
+    inflight_.swap(pending_);
+    writing_ = true;
+    write_start_ns_ = mono_ns();
+    auto self = shared_from_this();
+    asio::async_write(socket_, asio::buffer(inflight_), [self](const boost::system::error_code& ec, std::size_t n) {
+      self->on_written(ec, n);
+    });
+  }
+
+  void on_written(const boost::system::error_code& ec, std::size_t n) {
+    writing_ = false;
+    if (closed_) return;
+    if (ec) return close(CloseReason::error);
+    srv_.pipe_.netstats.bytes_sent.add(n);
+    inflight_.clear();
+    if (quitting_ && pending_.empty()) return close(finish_reason_);
+    flush();
+  }
+
+  ControlServer& srv_;
+  tcp::socket socket_;
+  std::size_t slot_;
+  LineAssembler lines_;
+  std::array<char, 1024> rbuf_{};
+  std::string pending_, inflight_;
+  bool writing_ = false, closed_ = false, quitting_ = false, authenticated_ = false;
+  CloseReason finish_reason_ = CloseReason::quit;
+  int auth_failures_ = 0;
+  StreamFormat format_ = StreamFormat::off;
+  std::int64_t last_input_ns_ = 0, write_start_ns_ = 0;
+};
+
+ControlServer::ControlServer(asio::io_context& io, tcp::acceptor acceptor, Pipeline& pipe, ServerOptions options,
+                             std::function<std::string()> status_json, std::function<std::string()> state_json)
+    : io_(io),
+      acceptor_(std::move(acceptor)),
+      pipe_(pipe),
+      opt_(std::move(options)),
+      status_json_(std::move(status_json)),
+      state_json_(std::move(state_json)),
+      stream_fd_(io, ::dup(pipe.net_wake.fd())),
+      sweep_timer_(io) {
+  if (opt_.max_clients > kMaxClients) opt_.max_clients = kMaxClients;
+  if (opt_.max_clients < 1) opt_.max_clients = 1;
+}
+
+ControlServer::~ControlServer() = default;
+
+void ControlServer::start() {
+  accept();
+  wait_stream();
+  sweep_timer_.expires_after(std::chrono::milliseconds(250));
+  sweep_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) sweep();
+  });
+}
+
+void ControlServer::stop() {
+  asio::post(io_, [this] {
+    stopping_ = true;
+    boost::system::error_code ec;
+    acceptor_.close(ec);
+    stream_fd_.close(ec);
+    sweep_timer_.cancel();
+    for (auto& s : slots_)
+      if (s) {
+        auto keep = s;
+        keep->close(CloseReason::shutdown);
+      }
+    io_.stop();
+  });
+}
+
+void ControlServer::accept() {
+  acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+    if (stopping_) return;
+    if (!ec) {
+      const std::int64_t start = mono_ns();
+      std::size_t used = 0, free_slot = kMaxClients;
+      for (std::size_t i = 0; i < kMaxClients; ++i) {
+        if (slots_[i]) ++used;
+        else if (free_slot == kMaxClients) free_slot = i;
+      }
+      if (used >= opt_.max_clients || free_slot == kMaxClients) {
+        pipe_.netstats.rejected_busy.add();
+        boost::system::error_code ignored;
+        socket.non_blocking(true, ignored);
+        socket.write_some(asio::buffer("ERR busy\n", 9), ignored);
+        socket.shutdown(tcp::socket::shutdown_both, ignored);
+        socket.close(ignored);
+      } else {
+        boost::system::error_code ignored;
+        socket.set_option(tcp::no_delay(true), ignored);
+        socket.set_option(asio::socket_base::send_buffer_size(static_cast<int>(opt_.client_buffer)), ignored);
+        auto s = std::make_shared<Session>(*this, std::move(socket), free_slot);
+        slots_[free_slot] = s;
+        pipe_.netstats.accepted.add();
+        pipe_.netstats.connected.store(static_cast<int>(used + 1));
+        s->start();
+      }
+      pipe_.tasks[kTaskCommand].record(start, start, mono_ns());
+    }
+    accept();
+  });
+}
+
+void ControlServer::release(std::size_t slot) {
+  pipe_.subscriptions[slot].store(0, std::memory_order_release);
+  if (slots_[slot]) {
+    // Keep the session alive until its handlers have run: they hold their own reference.
+    slots_[slot].reset();
+  }
+  int used = 0;
+  for (const auto& s : slots_) used += s ? 1 : 0;
+  pipe_.netstats.connected.store(used);
+}
+
+void ControlServer::wait_stream() {
+  stream_fd_.async_read_some(asio::buffer(&wake_value_, sizeof wake_value_),
+                             [this](const boost::system::error_code& ec, std::size_t) {
+                               if (ec || stopping_) return;
+                               drain_stream();
+                               wait_stream();
+                             });
+}
+
+void ControlServer::drain_stream() {
+  const std::int64_t start = mono_ns();
+  bool any = false;
+  pipe_.net.consume_all([&](const NetItem& item) {
+    any = true;
+    std::uint64_t mask = item.mask;
+    while (mask) {
+      const int i = __builtin_ctzll(mask);
+      mask &= mask - 1;
+      const auto& s = slots_[static_cast<std::size_t>(i)];
+      if (s && !s->closed() && s->format() == item.format) {
+        auto keep = s;  // send() may drop the client and release its slot
+        keep->send(item.view());
+        pipe_.netstats.stream_lines.add();
+      }
+    }
+  });
+  if (any) pipe_.tasks[kTaskCommand].record(start, start, mono_ns());
+}
+
+void ControlServer::sweep() {
+  const std::int64_t now = mono_ns();
+  for (auto& s : slots_)
+    if (s) {
+      auto keep = s;
+      keep->check(now);
+    }
+  // Absolute deadlines: the next sweep is 250 ms after the previous deadline, not after now.
+  sweep_timer_.expires_at(sweep_timer_.expiry() + std::chrono::milliseconds(250));
+  sweep_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec && !stopping_) sweep();
+  });
+}
+
+}  // namespace usv_fusiond

@@ -1,0 +1,71 @@
+#pragma once
+// The command response task (PL4): the control server on TCP. It speaks the line protocol of
+// command.hpp, one reply line per command ("OK ..." or "ERR <reason>"), and delivers the stream
+// lines the output task composed. All socket I/O happens on this task's io_context.
+//   - several clients at once, at most max_clients; one more is told "ERR busy" and closed;
+//   - each client has a bounded output buffer: a client that does not keep up is dropped and
+//     counted, and never stalls the others or the pipeline;
+//   - a line longer than max_line is answered "ERR too_long"; a client that sends nothing and
+//     streams nothing for idle_timeout is closed;
+//   - with a token, every command before a successful AUTH gets "ERR auth"; after
+//     max_auth_failures failed AUTHs the client is closed.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "usv_fusiond/pipeline.hpp"
+
+namespace usv_fusiond {
+
+struct ServerOptions {
+  std::string token;                 // empty: no authentication
+  std::size_t max_clients = 16;      // at most kMaxClients
+  double idle_timeout_s = 300.0;     // no command and no stream for this long: closed
+  double write_timeout_s = 10.0;     // a write that makes no progress for this long: dropped as slow
+  std::size_t client_buffer = 65536; // bytes queued per client before it counts as slow
+  std::size_t max_line = 256;        // longest command line
+  int max_auth_failures = 3;
+};
+
+class Session;
+
+class ControlServer {
+ public:
+  ControlServer(boost::asio::io_context& io, boost::asio::ip::tcp::acceptor acceptor, Pipeline& pipe,
+                ServerOptions options, std::function<std::string()> status_json, std::function<std::string()> state_json);
+  ~ControlServer();
+
+  /// Starts accepting (call before io.run()).
+  void start();
+  /// From any thread: closes the acceptor and every client, then lets io.run() return.
+  void stop();
+
+ private:
+  friend class Session;
+  void accept();
+  void wait_stream();
+  void drain_stream();
+  void sweep();
+  void release(std::size_t slot);
+
+  boost::asio::io_context& io_;
+  boost::asio::ip::tcp::acceptor acceptor_;
+  Pipeline& pipe_;
+  ServerOptions opt_;
+  std::function<std::string()> status_json_, state_json_;
+  boost::asio::posix::stream_descriptor stream_fd_;
+  boost::asio::steady_timer sweep_timer_;
+  std::array<std::shared_ptr<Session>, kMaxClients> slots_;
+  std::uint64_t wake_value_ = 0;
+  std::uint32_t generation_ = 0;
+  bool stopping_ = false;
+};
+
+}  // namespace usv_fusiond

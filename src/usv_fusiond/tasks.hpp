@@ -1,0 +1,100 @@
+#pragma once
+// Three of the five tasks (DESIGN.md, real-time task table); acquisition (PL3) and command
+// response (PL4) have their own headers.
+//   data management (PL2): lines -> Replay (SampleDecoder + FusionEngine) -> states on the output
+//                          grid; forwards the raw lines to the record log
+//   output control (PL1):  states -> JSON lines / fused NMEA for the subscribed clients, decimated
+//                          per client; raw lines -> the record log (flushed every second)
+//   status display (PL0):  sensor rates; the terminal status screen, twice a second
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "usv_fusion/config.hpp"
+#include "usv_fusion/engine.hpp"
+#include "usv_fusion/log.hpp"
+#include "usv_fusion/output/json_line.hpp"
+#include "usv_fusion/output/nav_nmea.hpp"
+#include "usv_fusion/replay.hpp"
+#include "usv_fusiond/pipeline.hpp"
+#include "usv_fusiond/status.hpp"
+
+namespace usv_fusiond {
+
+class FusionTask {
+ public:
+  FusionTask(Pipeline& pipe, const usv_fusion::EngineConfig& config, double rate_hz, bool record,
+             usv_fusion::nmea::DecodeOptions options);
+  /// Runs until stop(), then drains what is queued.
+  void run();
+  void stop();
+
+ private:
+  void drain();
+  void publish();
+
+  Pipeline& pipe_;
+  usv_fusion::FusionEngine engine_;
+  usv_fusion::Replay<usv_fusion::FusionEngine> replay_;
+  bool record_;
+  std::atomic<bool> stop_{false};
+  FusionSnapshot snap_;
+  usv_fusion::NavState last_state_;
+  bool pushed_ = false;
+};
+
+class OutputTask {
+ public:
+  explicit OutputTask(Pipeline& pipe);
+  ~OutputTask();
+  /// Opens the record log (before the tasks start); false with a reason when it cannot.
+  bool open_record(const std::string& path, const std::string& header, std::string& error);
+  void run();
+  void stop();
+  std::uint64_t records_written() const { return pipe_.output.records.get(); }
+
+ private:
+  void drain_states();
+  void drain_records();
+  void flush_record();
+  void close_record();
+
+  Pipeline& pipe_;
+  std::atomic<bool> stop_{false};
+  int timer_fd_ = -1;
+  std::string record_path_;
+  std::vector<char> file_buffer_;
+  std::ofstream record_;
+  std::unique_ptr<usv_fusion::LogWriter> writer_;
+  usv_fusion::output::NavJsonWriter json_;
+  usv_fusion::output::NavNmeaComposer nmea_;
+  NetItem item_;
+  std::uint32_t gen_[kMaxClients] = {};
+  std::int64_t last_k_[kMaxClients] = {};
+  std::int64_t release_ = -1;
+};
+
+class StatusTask {
+ public:
+  StatusTask(Pipeline& pipe, const DaemonInfo& info, bool draw, double period_s = 0.5);
+  void run();
+  void stop() { stop_.store(true); }
+
+ private:
+  void update_rates(std::int64_t now);
+
+  Pipeline& pipe_;
+  const DaemonInfo& info_;
+  bool draw_;
+  std::int64_t period_ns_;
+  std::atomic<bool> stop_{false};
+  static constexpr int kWindow = 4;  // rate over the last 4 periods (2 s)
+  std::int64_t t_hist_[kWindow] = {};
+  std::uint64_t n_hist_[kNumRoles][kWindow] = {};
+  int ticks_ = 0;
+};
+
+}  // namespace usv_fusiond
