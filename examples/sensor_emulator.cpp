@@ -100,6 +100,7 @@ struct Port {
   // replug state
   enum class State { plugged, draining, unplugged } state = State::plugged;
   std::int64_t state_until_ns = 0;
+  std::int64_t empty_since_ns = 0;
 
   bool open_port(std::string& err) {
     if (pty) {
@@ -211,10 +212,17 @@ struct Emulator {
       if (p && p->pty && p->state == Port::State::plugged) {
         p->state = Port::State::draining;
         p->state_until_ns = now + 1000000000LL;  // wait at most 1 s for the reader to catch up
+        p->empty_since_ns = 0;
       }
     }
     for (auto& p : ports) {
-      if (p.state == Port::State::draining && (p.unread() == 0 || now >= p.state_until_ns)) {
+      if (p.state == Port::State::draining) {
+        // Empty for 50 ms: FIONREAD does not yet count bytes still in the pty's flip buffer.
+        if (p.unread() != 0) p.empty_since_ns = 0;
+        else if (p.empty_since_ns == 0) p.empty_since_ns = now;
+      }
+      if (p.state == Port::State::draining &&
+          ((p.empty_since_ns != 0 && now - p.empty_since_ns >= 50000000LL) || now >= p.state_until_ns)) {
         p.close_port();
         ::unlink(p.path.c_str());
         p.state = Port::State::unplugged;

@@ -120,15 +120,16 @@ class Session : public std::enable_shared_from_this<Session> {
     const CommandError e = parse_command(line, c);
     if (e == CommandError::empty) return;  // a blank line is not a command
     n.commands.add();
+    if (!authenticated_ && (e != CommandError::none || c.verb != Verb::auth)) {
+      // Before AUTH nothing but a well-formed AUTH is looked at.
+      n.errors.add();
+      return reply("ERR auth");
+    }
     if (e != CommandError::none) {
       n.errors.add();
       std::string r = "ERR ";
       r += to_string(e);
       return reply(r);
-    }
-    if (!authenticated_ && c.verb != Verb::auth) {
-      n.errors.add();
-      return reply("ERR auth");
     }
     Pipeline& p = srv_.pipe_;
     switch (c.verb) {

@@ -216,6 +216,7 @@ int main(int argc, char** argv) {
   }
   asio::io_context command_io;
   tcp::acceptor acceptor(command_io);
+  unsigned bound_port = 0;
   {
     boost::system::error_code ec;
     tcp::resolver resolver(command_io);
@@ -247,11 +248,7 @@ int main(int argc, char** argv) {
     if (bound.address().is_v6()) s << "[" << bound.address().to_string() << "]:" << bound.port();
     else s << bound.address().to_string() << ":" << bound.port();
     info.listen = s.str();
-    if (!o.port_file.empty()) {
-      const std::string tmp = o.port_file + ".tmp";
-      std::ofstream(tmp) << bound.port() << "\n";
-      std::rename(tmp.c_str(), o.port_file.c_str());
-    }
+    bound_port = bound.port();
   }
   sopt.max_clients = o.max_clients;
   sopt.idle_timeout_s = o.idle_timeout_s;
@@ -340,6 +337,11 @@ int main(int argc, char** argv) {
     std::cerr << kProgram << ": warning: SCHED_FIFO refused for the " << refused << " task(s) (" << std::strerror(refusal)
               << "); they run with normal scheduling. Grant CAP_SYS_NICE or raise RLIMIT_RTPRIO (LimitRTPRIO= in the systemd unit).\n";
 
+  if (!o.port_file.empty()) {  // written once every task runs: a reader of it may connect at once
+    const std::string tmp = o.port_file + ".tmp";
+    std::ofstream(tmp) << bound_port << "\n";
+    std::rename(tmp.c_str(), o.port_file.c_str());
+  }
   std::cerr << kProgram << ": listening on " << info.listen << (info.auth_required ? " (token required)" : "")
             << (pipe->acquiring.load() ? "; acquiring" : "; acquisition stopped until START")
             << (info.record_path.empty() ? "" : "; recording to " + info.record_path) << "\n";
