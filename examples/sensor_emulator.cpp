@@ -391,11 +391,16 @@ int main(int argc, char** argv) {
     base_ns = run_end_ns + 1000000000LL;  // one quiet second between runs
   }
   // Let the reader take what is still buffered, then close.
-  const std::int64_t drain_until = mono_ns() + 1000000000LL;
-  for (bool pending = true; pending && mono_ns() < drain_until;) {
-    pending = false;
+  const std::int64_t drain_until = mono_ns() + 2000000000LL;
+  std::int64_t empty_since = 0;  // the queues must stay empty for 50 ms (see Emulator::service)
+  while (mono_ns() < drain_until) {
+    bool pending = false;
     for (auto& p : em.ports) pending = pending || (p.state == Port::State::plugged && p.unread() > 0);
-    if (pending) sleep_until(mono_ns() + 10000000LL);
+    if (pending) empty_since = 0;
+    else if (empty_since == 0) empty_since = mono_ns();
+    else if (mono_ns() - empty_since >= 50000000LL) break;
+    timespec pause{0, 5000000};
+    nanosleep(&pause, nullptr);
   }
   em.write_stats(true);
   for (auto& p : em.ports) {
