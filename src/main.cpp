@@ -61,6 +61,7 @@ struct Options {
   double rate_hz = 10.0, idle_timeout_s = 300.0, write_timeout_s = 10.0, reconnect_max_s = 1.0;
   std::size_t max_clients = 16, client_buffer = 65536;
   int rt_base = 10;
+  int cpu = -1;
 };
 
 std::string utc_now_iso() {
@@ -152,6 +153,7 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", o.rt_base, "SCHED_FIFO priority of the lowest task; task PL n gets this + n")
       ->check(CLI::Range(1, 94));
   app.add_flag("--no-mlock", o.no_mlock, "do not lock memory (mlockall)");
+  app.add_option("--cpu", o.cpu, "run every task on this CPU (e.g. one isolated with isolcpus=)")->check(CLI::Range(0, 1023));
   app.add_option("--status", o.status, "status screen: auto (when stdout is a terminal), on, off")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--port-file", o.port_file, "write the control server's port to this file once listening");
@@ -319,6 +321,17 @@ int main(int argc, char** argv) {
   threads[kTaskOutput].start("usv-output", [&] { output.run(); });
   threads[kTaskStatus].start("usv-status", [&] { status.run(); });
 
+  if (o.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(o.cpu, &set);
+    for (auto& t : threads) {
+      if (const int rc = pthread_setaffinity_np(t.handle(), sizeof set, &set); rc != 0) {
+        std::cerr << kProgram << ": warning: cannot run on CPU " << o.cpu << " (" << std::strerror(rc) << ")\n";
+        break;
+      }
+    }
+  }
   std::string refused;
   int refusal = 0;
   for (int i = 0; i < kNumTasks; ++i) {
