@@ -102,8 +102,7 @@ class DeviceChannel {
   /// The device went away (EOF, EIO, reset): a partial line is dropped and counted.
   void on_close(const std::string& why) {
     if (!stats_.connected.load(std::memory_order_relaxed)) return;
-    std::string_view partial;
-    if (framer_.finish(partial)) stats_.partial_at_disconnect.add();
+    framer_.finish_each([this](std::string_view) { stats_.partial_at_disconnect.add(); });
     framer_.reset();
     stats_.disconnects.add();
     stats_.down_since_ns.store(mono_ns(), std::memory_order_relaxed);
@@ -112,8 +111,7 @@ class DeviceChannel {
   }
 
   void on_finished() {
-    std::string_view partial;
-    if (framer_.finish(partial)) stats_.partial_at_disconnect.add();
+    framer_.finish_each([this](std::string_view) { stats_.partial_at_disconnect.add(); });
     framer_.reset();
     stats_.finished.store(true, std::memory_order_release);
     stats_.connected.store(false, std::memory_order_release);

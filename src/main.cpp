@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/config_yaml.hpp"
-#include "usv_fusion/summary.hpp"
+#include "usv_fusion/engine/config_yaml.hpp"
+#include "usv_fusion/output/summary.hpp"
 #include "usv_fusiond/acquisition.hpp"
 #include "usv_fusiond/clock.hpp"
 #include "usv_fusiond/control_server.hpp"

@@ -90,32 +90,42 @@ using nlohmann::json;
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
 json engine_json(const usv_fusion::EngineCounters& c) {
-  return json{{"samples", c.samples()},
-              {"imu_used", c.imu_used},
-              {"imu_rejected", c.imu_rejected},
-              {"gps_used", c.gps_used},
-              {"gps_no_fix", c.gps_no_fix},
-              {"gps_low_quality", c.gps_low_quality},
-              {"gps_redundant", c.gps_redundant},
-              {"gps_gated", c.gps_gated},
-              {"velocity_used", c.velocity_used},
-              {"velocity_unusable", c.velocity_unusable},
-              {"velocity_redundant", c.velocity_redundant},
-              {"velocity_gated", c.velocity_gated},
-              {"gst_received", c.gst_received},
-              {"compass_used", c.compass_used},
-              {"compass_gated", c.compass_gated},
-              {"waiting_for_init", c.waiting_for_init},
-              {"out_of_order", c.out_of_order},
-              {"non_finite", c.non_finite},
-              {"filter_faults", c.filter_faults},
-              {"gps_resets", c.gps_resets},
-              {"velocity_resets", c.velocity_resets},
-              {"compass_resets", c.compass_resets},
-              {"time_resets", c.time_resets},
-              {"gap_reinits", c.gap_reinits},
-              {"fault_reinits", c.fault_reinits},
-              {"initialisations", c.initialisations}};
+  json j{{"samples", c.samples()}};
+  j["imu_used"] = c.imu_used;
+  j["imu_rejected"] = c.imu_rejected;
+  j["imu_implausible"] = c.imu_implausible;
+  j["gps_used"] = c.gps_used;
+  j["gps_no_fix"] = c.gps_no_fix;
+  j["gps_not_measured"] = c.gps_not_measured;
+  j["gps_low_quality"] = c.gps_low_quality;
+  j["gps_redundant"] = c.gps_redundant;
+  j["gps_gated"] = c.gps_gated;
+  j["gps_implausible"] = c.gps_implausible;
+  j["velocity_used"] = c.velocity_used;
+  j["velocity_unusable"] = c.velocity_unusable;
+  j["velocity_not_measured"] = c.velocity_not_measured;
+  j["velocity_redundant"] = c.velocity_redundant;
+  j["velocity_gated"] = c.velocity_gated;
+  j["velocity_implausible"] = c.velocity_implausible;
+  j["gst_received"] = c.gst_received;
+  j["compass_used"] = c.compass_used;
+  j["compass_redundant"] = c.compass_redundant;
+  j["compass_gated"] = c.compass_gated;
+  j["waiting_for_init"] = c.waiting_for_init;
+  j["out_of_order"] = c.out_of_order;
+  j["time_suspect"] = c.time_suspect;
+  j["non_finite"] = c.non_finite;
+  j["filter_faults"] = c.filter_faults;
+  j["gps_resets"] = c.gps_resets;
+  j["velocity_resets"] = c.velocity_resets;
+  j["compass_resets"] = c.compass_resets;
+  j["resets_refused"] = c.resets_refused;
+  j["time_jumps"] = c.time_jumps;
+  j["time_resets"] = c.time_resets;
+  j["gap_reinits"] = c.gap_reinits;
+  j["fault_reinits"] = c.fault_reinits;
+  j["initialisations"] = c.initialisations;
+  return j;
 }
 
 json decoder_json(const usv_fusion::nmea::DecodeCounters& c) {
@@ -129,7 +139,9 @@ json decoder_json(const usv_fusion::nmea::DecodeCounters& c) {
               {"accepted_total", c.accepted_total()},
               {"rejected_total", c.rejected_total()},
               {"samples", c.samples},
-              {"no_sample", c.no_sample}};
+              {"no_sample", c.no_sample},
+              {"informative_dropped", c.informative_dropped},
+              {"gsa_unknown_trailing", c.gsa_unknown_trailing}};
 }
 
 }  // namespace
@@ -282,6 +294,7 @@ std::string flags_text(std::uint32_t f) {
   s += (f & kNavImuOk) ? "IMU " : "";
   s += (f & kNavDeadReckoning) ? "DEAD-RECKONING " : "";
   s += (f & kNavFault) ? "FAULT " : "";
+  s += (f & kNavStale) ? "STALE " : "";
   if (!s.empty()) s.pop_back();
   return s;
 }

@@ -25,6 +25,14 @@ std::unique_ptr<Daemon> live_daemon(const Scratch& dir, std::vector<std::string>
   return std::make_unique<Daemon>(dir, args);
 }
 
+/// Waits until the engine has initialised (it needs a few consistent fixes: a few seconds).
+bool initialised(const Daemon& d) {
+  return eventually([&] {
+    Conn c;
+    return c.connect(d.port()) && c.status().value("fusion", nlohmann::json::object()).value("initialised", false);
+  }, 30.0);
+}
+
 double json_t(const std::string& line) {
   const auto p = line.find("\"t\":");
   return p == std::string::npos ? NAN : std::stod(line.substr(p + 4));
@@ -37,6 +45,7 @@ TEST(DaemonClients, ClientThatNeverReadsIsDroppedAndTheOthersLoseNothing) {
   Scratch dir("slow");
   auto d = live_daemon(dir, {"--rate", "50", "--client-buffer", "16384"});
   ASSERT_TRUE(d->ready()) << d->process().err();
+  ASSERT_TRUE(initialised(*d));
 
   Conn good;
   ASSERT_TRUE(good.connect(d->port()));
@@ -78,6 +87,7 @@ TEST(DaemonClients, FiftyClientsAtOnceAndOneTooMany) {
   Scratch dir("fifty");
   auto d = live_daemon(dir, {"--max-clients", "50"});
   ASSERT_TRUE(d->ready()) << d->process().err();
+  ASSERT_TRUE(initialised(*d));
   std::vector<Conn> conns(50);
   for (auto& c : conns) {
     ASSERT_TRUE(c.connect(d->port()));
@@ -192,6 +202,7 @@ TEST(DaemonClients, IdleClientsAreClosedButStreamingOnesAreNot) {
   Scratch dir("idle");
   auto d = live_daemon(dir, {"--idle-timeout", "1"});
   ASSERT_TRUE(d->ready()) << d->process().err();
+  ASSERT_TRUE(initialised(*d));
   Conn silent, streaming, talker;
   ASSERT_TRUE(silent.connect(d->port()));  // sends nothing, reads nothing
   ASSERT_TRUE(streaming.connect(d->port()));

@@ -164,7 +164,7 @@ TEST(DaemonEndToEnd, EmulatorDaemonAndClientAgreeWithFuseLog) {
   Process client;
   ASSERT_TRUE(client.start({client_exe().string(), "--connect", "127.0.0.1:" + std::to_string(d.port()), "--token-file",
                             (dir / "token").string(), "--timestamps", "--output", (dir / "client.txt").string(), "STATUS",
-                            "STREAM json", "sleep 1.5", "START", "sleep 14", "STOP", "sleep 3", "START", "sleep 5", "GET",
+                            "STREAM json", "sleep 1.5", "START", "sleep 17", "STOP", "sleep 3", "START", "sleep 5", "GET",
                             "STATUS", "QUIT"},
                            dir / "client.out", dir / "client.err"));
   ASSERT_EQ(client.wait(90), 0) << client.err();

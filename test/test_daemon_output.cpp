@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/csv_output.hpp"
+#include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/nmea/messages.hpp"
 #include "usv_fusion/nmea/sentence_writer.hpp"
@@ -297,6 +297,7 @@ TEST(NavJson, FieldsMatchTheCsvWriterAndParse) {
   EXPECT_TRUE(j["imu_ok"].get<bool>());
   EXPECT_FALSE(j["dead_reckoning"].get<bool>());
   EXPECT_FALSE(j["fault"].get<bool>());
+  EXPECT_FALSE(j["stale"].get<bool>());
 
   // The same text as fuse_log's CSV, column by column.
   std::ostringstream csv;
@@ -327,6 +328,19 @@ TEST(NavJson, UninitialisedStateHasNullNavigationFields) {
     EXPECT_TRUE(j[k].is_null()) << k;
   EXPECT_EQ(j["flags"].get<unsigned>(), 0u);
   EXPECT_FALSE(j["initialised"].get<bool>());
+}
+
+TEST(NavJson, StaleStateKeepsTheCsvValuesAndSaysSo) {
+  NavState s = aided_state();
+  s.flags |= kNavStale;
+  NavJsonWriter jw;
+  const auto j = nlohmann::json::parse(std::string(jw.write(s)));
+  EXPECT_TRUE(j["stale"].get<bool>());
+  EXPECT_NEAR(j["lat"].get<double>(), s.lat_deg, 0.5e-9);  // the last state's values, as in fuse_log's CSV
+  NavNmeaComposer c;
+  const auto lines = split_crlf(c.compose(s, kUtc));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0].substr(0, lines[0].rfind('*')), "$INGGA,102345.67,,,,,0,,,,,,,,") << "a plotter must not show it as a fix";
 }
 
 TEST(NavJson, NonFiniteValueIsNull) {

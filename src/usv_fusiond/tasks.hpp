@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/config.hpp"
+#include "usv_fusion/engine/config.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/output/json_line.hpp"

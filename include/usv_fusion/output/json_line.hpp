@@ -4,9 +4,10 @@
 // names and with the same decimals, then the flags as a number and as named booleans:
 //   {"t":..,"lat":..,"lon":..,"east":..,"north":..,"ve":..,"vn":..,"heading_deg":..,
 //    "std_east":..,"std_north":..,"std_heading_deg":..,"std_ve":..,"std_vn":..,"flags":N,
-//    "initialised":b,"gps_aided":b,"compass_aided":b,"imu_ok":b,"dead_reckoning":b,"fault":b}
+//    "initialised":b,"gps_aided":b,"compass_aided":b,"imu_ok":b,"dead_reckoning":b,"fault":b,"stale":b}
 // Before initialisation the navigation fields are null (never a silent zero); so is any value
-// that is not finite. Written into a fixed buffer: no allocation.
+// that is not finite. A stale state (kNavStale) carries the last state's values, as the CSV
+// does, with "stale":true. Written into a fixed buffer: no allocation.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -28,7 +29,7 @@ class NavJsonWriter {
     len_ = 0;
     put("{");
     number("t", s.t, 3, true);
-    const bool v = s.valid();
+    const bool v = (s.flags & kNavInitialised) != 0;
     number("lat", s.lat_deg, 9, v);
     number("lon", s.lon_deg, 9, v);
     number("east", s.east_m, 3, v);
@@ -51,6 +52,7 @@ class NavJsonWriter {
     boolean("imu_ok", s.flags & kNavImuOk);
     boolean("dead_reckoning", s.flags & kNavDeadReckoning);
     boolean("fault", s.flags & kNavFault);
+    boolean("stale", s.flags & kNavStale);
     put("}");
     return std::string_view(buf_.data(), len_);
   }

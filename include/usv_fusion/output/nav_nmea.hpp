@@ -45,13 +45,13 @@ inline UtcTime utc_from_unix(double unix_s) {
 }
 
 /// GGA fix quality of a fused state: 1 while GPS-aided, 6 (estimated) when dead reckoning,
-/// 0 before initialisation.
+/// 0 when the state is not valid (before initialisation, or stale: NavState::valid()).
 inline int nav_fix_quality(const NavState& s) {
   if (!s.valid()) return 0;
   return (s.flags & kNavGpsAided) ? 1 : 6;
 }
 
-/// FAA mode letter (NMEA 2.3) of a fused state: A aided, E estimated (dead reckoning), N none.
+/// FAA mode letter (NMEA 2.3) of a fused state: A aided, E estimated (dead reckoning), N not valid.
 inline char nav_faa_mode(const NavState& s) {
   if (!s.valid()) return 'N';
   return (s.flags & kNavGpsAided) ? 'A' : 'E';
@@ -86,7 +86,7 @@ inline std::string_view address(char (&buf)[6], std::string_view talker, const c
 }  // namespace detail
 
 /// $INGGA,utc,lat,N,lon,E,quality,,,,,,,, : satellites, HDOP and altitude are not known to the
-/// fusion and are left empty. Before initialisation: quality 0 and empty position.
+/// fusion and are left empty. A state that is not valid: quality 0 and empty position.
 inline std::string_view write_nav_gga(nmea::SentenceWriter& w, const NavState& s, const UtcTime& utc,
                                       const NavNmeaOptions& o = {}) {
   char addr[6];
@@ -96,8 +96,8 @@ inline std::string_view write_nav_gga(nmea::SentenceWriter& w, const NavState& s
   return w.integer(nav_fix_quality(s)).empty(8).finish();
 }
 
-/// $INRMC,utc,status,lat,N,lon,E,sog_kn,cog,ddmmyy,,,mode : status A (mode A or E) once
-/// initialised, V (mode N) before. The magnetic variation is left empty.
+/// $INRMC,utc,status,lat,N,lon,E,sog_kn,cog,ddmmyy,,,mode : status A (mode A or E) for a valid
+/// state, V (mode N) otherwise. The magnetic variation is left empty.
 inline std::string_view write_nav_rmc(nmea::SentenceWriter& w, const NavState& s, const UtcTime& utc,
                                       const NavNmeaOptions& o = {}) {
   char addr[6];
@@ -111,7 +111,7 @@ inline std::string_view write_nav_rmc(nmea::SentenceWriter& w, const NavState& s
   return w.date(utc.day, utc.month, utc.year).empty(2).character(nav_faa_mode(s)).finish();
 }
 
-/// $INHDT,heading,T : the fused true heading; the heading field is empty before initialisation.
+/// $INHDT,heading,T : the fused true heading; the heading field is empty for a state that is not valid.
 inline std::string_view write_nav_hdt(nmea::SentenceWriter& w, const NavState& s, const NavNmeaOptions& o = {}) {
   if (!s.valid()) {
     char addr[6];
@@ -123,7 +123,7 @@ inline std::string_view write_nav_hdt(nmea::SentenceWriter& w, const NavState& s
   return nmea::write_hdt(w, d);
 }
 
-/// $INVTG,cog,T,,M,sog_kn,N,sog_kmh,K,mode : empty course and speed before initialisation.
+/// $INVTG,cog,T,,M,sog_kn,N,sog_kmh,K,mode : empty course and speed for a state that is not valid.
 inline std::string_view write_nav_vtg(nmea::SentenceWriter& w, const NavState& s, const NavNmeaOptions& o = {}) {
   if (!s.valid()) {
     char addr[6];
