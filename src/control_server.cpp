@@ -35,15 +35,22 @@ enum class CloseReason { quit, peer, error, slow, idle, auth, shutdown };
 
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(ControlServer& server, tcp::socket socket, std::size_t slot)
-      : srv_(server), socket_(std::move(socket)), slot_(slot), lines_(server.opt_.max_line) {
+  Session(ControlServer& server, tcp::socket socket, std::size_t slot, bool feed)
+      : srv_(server), socket_(std::move(socket)), slot_(slot), lines_(server.opt_.max_line), feed_(feed) {
     pending_.reserve(server.opt_.client_buffer);
     inflight_.reserve(server.opt_.client_buffer);
     last_input_ns_ = mono_ns();
     authenticated_ = server.opt_.token.empty();
   }
 
-  void start() { read(); }
+  void start() {
+    if (feed_) {  // the read-only NMEA port: streaming from the start; input is read and ignored
+      format_ = StreamFormat::nmea;
+      srv_.pipe_.subscriptions[slot_].store(pack_subscription(StreamFormat::nmea, srv_.opt_.feed_hz, ++srv_.generation_),
+                                            std::memory_order_release);
+    }
+    read();
+  }
 
   StreamFormat format() const { return format_; }
   bool streaming() const { return format_ != StreamFormat::off; }
@@ -101,6 +108,7 @@ class Session : public std::enable_shared_from_this<Session> {
     const std::int64_t start = mono_ns();
     if (ec) return close(ec == asio::error::eof ? CloseReason::peer : CloseReason::error);
     last_input_ns_ = start;
+    if (feed_) return read();
     lines_.feed(std::string_view(rbuf_.data(), n), [this](std::string_view line, bool too_long) {
       if (!closed_ && !quitting_) handle(line, too_long);
     });
@@ -213,6 +221,7 @@ class Session : public std::enable_shared_from_this<Session> {
   bool writing_ = false, closed_ = false, quitting_ = false, authenticated_ = false;
   CloseReason finish_reason_ = CloseReason::quit;
   int auth_failures_ = 0;
+  bool feed_ = false;
   StreamFormat format_ = StreamFormat::off;
   std::int64_t last_input_ns_ = 0, write_start_ns_ = 0;
 };
@@ -233,8 +242,13 @@ ControlServer::ControlServer(asio::io_context& io, tcp::acceptor acceptor, Pipel
 
 ControlServer::~ControlServer() = default;
 
+void ControlServer::add_nmea_feed(tcp::acceptor acceptor) {
+  feed_acceptor_ = std::make_unique<tcp::acceptor>(std::move(acceptor));
+}
+
 void ControlServer::start() {
-  accept();
+  accept(acceptor_, false);
+  if (feed_acceptor_) accept(*feed_acceptor_, true);
   wait_stream();
   sweep_timer_.expires_after(std::chrono::milliseconds(250));
   sweep_timer_.async_wait([this](const boost::system::error_code& ec) {
@@ -247,6 +261,7 @@ void ControlServer::stop() {
     stopping_ = true;
     boost::system::error_code ec;
     acceptor_.close(ec);
+    if (feed_acceptor_) feed_acceptor_->close(ec);
     stream_fd_.close(ec);
     sweep_timer_.cancel();
     for (auto& s : slots_)
@@ -258,8 +273,8 @@ void ControlServer::stop() {
   });
 }
 
-void ControlServer::accept() {
-  acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+void ControlServer::accept(tcp::acceptor& acceptor, bool feed) {
+  acceptor.async_accept([this, &acceptor, feed](const boost::system::error_code& ec, tcp::socket socket) {
     if (stopping_) return;
     if (!ec) {
       const std::int64_t start = mono_ns();
@@ -279,7 +294,7 @@ void ControlServer::accept() {
         boost::system::error_code ignored;
         socket.set_option(tcp::no_delay(true), ignored);
         socket.set_option(asio::socket_base::send_buffer_size(static_cast<int>(opt_.client_buffer)), ignored);
-        auto s = std::make_shared<Session>(*this, std::move(socket), free_slot);
+        auto s = std::make_shared<Session>(*this, std::move(socket), free_slot, feed);
         slots_[free_slot] = s;
         pipe_.netstats.accepted.add();
         pipe_.netstats.connected.store(static_cast<int>(used + 1));
@@ -287,7 +302,7 @@ void ControlServer::accept() {
       }
       pipe_.tasks[kTaskCommand].record(start, start, mono_ns());
     }
-    accept();
+    accept(acceptor, feed);
   });
 }
 

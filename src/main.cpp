@@ -56,9 +56,9 @@ constexpr unsigned kDefaultBaud[kNumRoles] = {4800, 4800, 115200};
 
 struct Options {
   std::string device[kNumRoles];
-  std::string listen, token_file, record, config, status = "auto", port_file;
+  std::string listen, token_file, record, config, status = "auto", port_file, nmea_listen;
   bool insecure = false, autostart = false, no_realtime = false, no_mlock = false, lenient = false;
-  double rate_hz = 10.0, idle_timeout_s = 300.0, write_timeout_s = 10.0, reconnect_max_s = 1.0;
+  double rate_hz = 10.0, idle_timeout_s = 300.0, write_timeout_s = 10.0, reconnect_max_s = 1.0, nmea_rate_hz = 0.0;
   std::size_t max_clients = 16, client_buffer = 65536;
   int rt_base = 10;
   int cpu = -1;
@@ -97,6 +97,43 @@ std::optional<std::string> read_token(const std::string& path, std::string& erro
     std::cerr << kProgram << ": warning: the token file '" << path << "' is readable by others (chmod 600 it)\n";
   if (t.size() < 16) std::cerr << kProgram << ": warning: the token is short (" << t.size() << " characters); use 16 or more\n";
   return std::string(t);
+}
+
+/// Resolves, binds and listens on HOST:PORT; `text` gets the bound address, `loopback` whether
+/// every address the host resolves to is a loopback one.
+bool open_listener(asio::io_context& io, const char* option, const std::string& hostport, tcp::acceptor& acceptor,
+                   std::string& text, unsigned& port, bool& loopback, std::string& error) {
+  Endpoint ep;
+  std::string err;
+  if (!parse_endpoint(hostport, ep, err)) {
+    error = std::string(option) + " '" + hostport + "': " + err;
+    return false;
+  }
+  boost::system::error_code ec;
+  tcp::resolver resolver(io);
+  const auto results = resolver.resolve(ep.host, std::to_string(ep.port), tcp::resolver::passive, ec);
+  if (ec || results.empty()) {
+    error = std::string(option) + ": cannot resolve '" + ep.host + "': " + ec.message();
+    return false;
+  }
+  loopback = true;
+  for (const auto& r : results) loopback = loopback && r.endpoint().address().is_loopback();
+  const tcp::endpoint first = results.begin()->endpoint();
+  acceptor.open(first.protocol(), ec);
+  if (!ec) acceptor.set_option(asio::socket_base::reuse_address(true), ec);
+  if (!ec) acceptor.bind(first, ec);
+  if (!ec) acceptor.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) {
+    error = std::string("cannot listen on ") + hostport + ": " + ec.message();
+    return false;
+  }
+  const tcp::endpoint bound = acceptor.local_endpoint(ec);
+  std::ostringstream s;
+  if (bound.address().is_v6()) s << "[" << bound.address().to_string() << "]:" << bound.port();
+  else s << bound.address().to_string() << ":" << bound.port();
+  text = s.str();
+  port = bound.port();
+  return true;
 }
 
 void print_summary(const Pipeline& p, const DaemonInfo& info) {
@@ -138,6 +175,9 @@ int main(int argc, char** argv) {
   app.add_option("--record", o.record, "record every sentence received to this timestamped log (replayable by fuse_log)");
   app.add_option("--config", o.config, "engine configuration (YAML); the defaults without it");
   app.add_flag("--insecure", o.insecure, "allow a non-loopback listen address without a token");
+  app.add_option("--nmea-listen", o.nmea_listen,
+                 "also serve the fused NMEA, read-only and without commands, on HOST:PORT (for chart plotters)");
+  app.add_option("--nmea-rate", o.nmea_rate_hz, "rate of that feed [Hz] (default: every state)")->check(CLI::Range(0.0, 200.0));
   app.add_option("--rate", o.rate_hz, "fused output rate [Hz] (the grid fuse_log --rate uses)")->check(CLI::Range(0.1, 200.0));
   app.add_option("--max-clients", o.max_clients, "most control clients at once (1..64)")->check(CLI::Range(1, 64));
   app.add_option("--idle-timeout", o.idle_timeout_s, "close a client that sends and streams nothing for this long [s]")
@@ -208,27 +248,16 @@ int main(int argc, char** argv) {
     }
     sopt.token = *t;
   }
-  Endpoint listen;
+  asio::io_context command_io;
+  tcp::acceptor acceptor(command_io), feed_acceptor(command_io);
+  unsigned bound_port = 0, feed_port = 0;
+  bool loopback = true;
   {
     std::string err;
-    if (!parse_endpoint(o.listen, listen, err)) {
-      std::cerr << kProgram << ": --listen '" << o.listen << "': " << err << "\n";
+    if (!open_listener(command_io, "--listen", o.listen, acceptor, info.listen, bound_port, loopback, err)) {
+      std::cerr << kProgram << ": " << err << "\n";
       return 2;
     }
-  }
-  asio::io_context command_io;
-  tcp::acceptor acceptor(command_io);
-  unsigned bound_port = 0;
-  {
-    boost::system::error_code ec;
-    tcp::resolver resolver(command_io);
-    const auto results = resolver.resolve(listen.host, std::to_string(listen.port), tcp::resolver::passive, ec);
-    if (ec || results.empty()) {
-      std::cerr << kProgram << ": --listen: cannot resolve '" << listen.host << "': " << ec.message() << "\n";
-      return 2;
-    }
-    bool loopback = true;
-    for (const auto& r : results) loopback = loopback && r.endpoint().address().is_loopback();
     if (!loopback && sopt.token.empty() && !o.insecure) {
       std::cerr << kProgram << ": refusing to listen on " << o.listen
                 << ", which is not a loopback address, without --token-file (add --insecure to allow it)\n";
@@ -236,26 +265,23 @@ int main(int argc, char** argv) {
     }
     if (!loopback && sopt.token.empty())
       std::cerr << kProgram << ": warning: listening on " << o.listen << " without a token (--insecure)\n";
-    const tcp::endpoint ep = results.begin()->endpoint();
-    acceptor.open(ep.protocol(), ec);
-    if (!ec) acceptor.set_option(asio::socket_base::reuse_address(true), ec);
-    if (!ec) acceptor.bind(ep, ec);
-    if (!ec) acceptor.listen(asio::socket_base::max_listen_connections, ec);
-    if (ec) {
-      std::cerr << kProgram << ": cannot listen on " << o.listen << ": " << ec.message() << "\n";
-      return 2;
+    if (!o.nmea_listen.empty()) {
+      bool feed_loopback = true;
+      if (!open_listener(command_io, "--nmea-listen", o.nmea_listen, feed_acceptor, info.nmea_listen, feed_port,
+                         feed_loopback, err)) {
+        std::cerr << kProgram << ": " << err << "\n";
+        return 2;
+      }
+      if (!feed_loopback)
+        std::cerr << kProgram << ": note: the NMEA feed on " << info.nmea_listen
+                  << " is read-only and unauthenticated: anyone who can reach it sees the boat's position\n";
     }
-    const tcp::endpoint bound = acceptor.local_endpoint(ec);
-    std::ostringstream s;
-    if (bound.address().is_v6()) s << "[" << bound.address().to_string() << "]:" << bound.port();
-    else s << bound.address().to_string() << ":" << bound.port();
-    info.listen = s.str();
-    bound_port = bound.port();
   }
   sopt.max_clients = o.max_clients;
   sopt.idle_timeout_s = o.idle_timeout_s;
   sopt.write_timeout_s = o.write_timeout_s;
   sopt.client_buffer = o.client_buffer;
+  sopt.feed_hz = o.nmea_rate_hz;
   info.auth_required = !sopt.token.empty();
   info.output_rate_hz = o.rate_hz;
 
@@ -312,6 +338,7 @@ int main(int argc, char** argv) {
   ControlServer server(command_io, std::move(acceptor), *pipe, sopt,
                        [&cpipe, &info] { return status_json(gather_status(cpipe, info)); },
                        [&cpipe] { return state_json(cpipe.fusion.load(), stamp_seconds(mono_ns())); });
+  if (!o.nmea_listen.empty()) server.add_nmea_feed(std::move(feed_acceptor));
   server.start();
 
   TaskThread threads[kNumTasks];
@@ -352,10 +379,14 @@ int main(int argc, char** argv) {
 
   if (!o.port_file.empty()) {  // written once every task runs: a reader of it may connect at once
     const std::string tmp = o.port_file + ".tmp";
-    std::ofstream(tmp) << bound_port << "\n";
+    std::ofstream f(tmp);
+    f << bound_port << "\n";
+    if (feed_port) f << feed_port << "\n";
+    f.close();
     std::rename(tmp.c_str(), o.port_file.c_str());
   }
   std::cerr << kProgram << ": listening on " << info.listen << (info.auth_required ? " (token required)" : "")
+            << (info.nmea_listen.empty() ? "" : "; NMEA feed on " + info.nmea_listen)
             << (pipe->acquiring.load() ? "; acquiring" : "; acquisition stopped until START")
             << (info.record_path.empty() ? "" : "; recording to " + info.record_path) << "\n";
 

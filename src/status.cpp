@@ -218,6 +218,7 @@ std::string status_json(const StatusData& s) {
          {"starts", s.starts},
          {"stops", s.stops},
          {"listen", s.info.listen},
+         {"nmea_listen", s.info.nmea_listen},
          {"auth_required", s.info.auth_required},
          {"memory_locked", s.info.memory_locked},
          {"memory_note", s.info.memory_note},
@@ -319,22 +320,23 @@ const char* quality_text(int q) {
 std::string render_status_screen(const StatusData& s, int width) {
   std::string out;
   const int up = static_cast<int>(s.uptime_s);
-  line(out, width, "usv_fusiond %s   up %d:%02d:%02d   %s   listen %s   clients %d   %s", s.info.version.c_str(), up / 3600,
-       (up / 60) % 60, up % 60, s.acquiring ? "ACQUIRING" : "STOPPED (send START)", s.info.listen.c_str(), s.clients,
+  line(out, width, "usv_fusiond %s   up %d:%02d:%02d   %s   control %s%s%s   clients %d   %s", s.info.version.c_str(),
+       up / 3600, (up / 60) % 60, up % 60, s.acquiring ? "ACQUIRING" : "STOPPED (send START)", s.info.listen.c_str(),
+       s.info.nmea_listen.empty() ? "" : "   NMEA ", s.info.nmea_listen.c_str(), s.clients,
        s.recording ? "recording" : "not recording");
   line(out, width, "%s", "");
-  line(out, width, "%-8s %-28s %-5s %8s %10s %7s %7s %6s %6s %7s", "sensor", "device", "link", "rate Hz", "lines",
-       "errors", "dropped", "age s", "plugs", "gap s");
+  line(out, width, "%-8s %-26s %-5s %8s %10s %7s %8s %8s %6s %7s %7s", "sensor", "device", "link", "lines/s", "lines",
+       "errors", "stopped", "overflow", "age s", "replugs", "gap s");
   for (const auto& d : s.devices) {
     const char* link = d.finished ? "end" : (d.connected ? "up" : "DOWN");
-    std::string spec = d.spec.size() > 28 ? "..." + d.spec.substr(d.spec.size() - 25) : d.spec;
+    std::string spec = d.spec.size() > 26 ? "..." + d.spec.substr(d.spec.size() - 23) : d.spec;
     char age[16];
     if (d.age_s < 0) std::snprintf(age, sizeof age, "-");
     else std::snprintf(age, sizeof age, "%.2f", d.age_s);
-    line(out, width, "%-8s %-28s %-5s %8.1f %10llu %7llu %7llu %6s %6llu %7.2f", d.role.c_str(), spec.c_str(), link, d.rate_hz,
-         static_cast<unsigned long long>(d.lines),
+    line(out, width, "%-8s %-26s %-5s %8.1f %10llu %7llu %8llu %8llu %6s %7llu %7.2f", d.role.c_str(), spec.c_str(), link,
+         d.rate_hz, static_cast<unsigned long long>(d.lines),
          static_cast<unsigned long long>(d.framing + d.too_long + d.non_printable + d.cut_off + d.partial_at_disconnect),
-         static_cast<unsigned long long>(d.overflow + d.discarded_stopped), age,
+         static_cast<unsigned long long>(d.discarded_stopped), static_cast<unsigned long long>(d.overflow), age,
          static_cast<unsigned long long>(d.reconnects), d.gap_total_s);
     if (!d.connected && !d.finished && !d.last_error.empty())
       line(out, width, "         ! %s (down %.1f s)", d.last_error.c_str(), d.down_s);
@@ -357,8 +359,9 @@ std::string render_status_screen(const StatusData& s, int width) {
          (lat - std::floor(lat)) * 60.0, st.lat_deg < 0 ? 'S' : 'N', static_cast<int>(lon), (lon - std::floor(lon)) * 60.0,
          st.lon_deg < 0 ? 'W' : 'E', st.lat_deg, st.lon_deg);
     const double sog = std::hypot(st.ve_mps, st.vn_mps);
-    line(out, width, "Heading  %6.2f deg true   speed %.2f m/s (%.2f kn)   ENU %.1f E %.1f N m", st.heading_deg, sog,
-         sog * 3600.0 / 1852.0, st.east_m, st.north_m);
+    const double cog = std::fmod(std::atan2(st.ve_mps, st.vn_mps) * 180.0 / M_PI + 360.0, 360.0);
+    line(out, width, "Heading  %6.2f deg true   speed %.2f m/s (%.2f kn)   course %.1f deg   ENU %.1f E %.1f N m",
+         st.heading_deg, sog, sog * 3600.0 / 1852.0, cog, st.east_m, st.north_m);
     line(out, width, "1-sigma  east %.2f m  north %.2f m  ve %.3f  vn %.3f m/s  heading %.2f deg   corr(e,n) %+.2f",
          st.std_east_m, st.std_north_m, st.std_ve_mps, st.std_vn_mps, st.std_heading_deg,
          (st.std_east_m > 0 && st.std_north_m > 0) ? st.cov[1] / (st.std_east_m * st.std_north_m) : 0.0);

@@ -60,7 +60,12 @@ void FusionTask::drain() {
     }
   };
   auto on_sample = [this](const usv_fusion::SensorSample& s) {
+    // The fix quality shown: GGA's (it carries satellites and HDOP); another sentence's only
+    // while no GGA has come for 3 s.
     if (const auto* f = std::get_if<usv_fusion::GpsFix>(&s)) {
+      const bool gga = f->origin == usv_fusion::Origin::gga;
+      if (!gga && f->t - last_gga_t_ < 3.0) return;
+      if (gga) last_gga_t_ = f->t;
       snap_.fix.t = f->t;
       snap_.fix.quality = f->quality ? static_cast<int>(*f->quality) : -1;
       snap_.fix.sats = f->num_sats.value_or(-1);

@@ -11,6 +11,7 @@
 
 #include "daemon/harness.hpp"
 #include "daemon/sentences.hpp"
+#include "usv_fusion/nmea/decoder.hpp"
 
 using namespace daemon_test;
 
@@ -222,5 +223,38 @@ TEST(DaemonClients, IdleClientsAreClosedButStreamingOnesAreNot) {
   Conn admin;
   ASSERT_TRUE(admin.connect(d->port()));
   EXPECT_EQ(u64(admin.status()["clients"], "timed_out"), 2u);
+  EXPECT_EQ(d->terminate(), 0);
+}
+
+TEST(DaemonClients, NmeaFeedServesAPlotterThatSendsNothing) {
+  if (!fs::exists(daemon_exe())) GTEST_SKIP();
+  Scratch dir("feed");
+  std::ofstream(dir / "token") << "feed-token-3b9e51c07d\n";
+  ::chmod((dir / "token").c_str(), 0600);
+  auto d = live_daemon(dir, {"--token-file", (dir / "token").string(), "--nmea-listen", "127.0.0.1:0", "--nmea-rate", "2"});
+  ASSERT_TRUE(d->ready()) << d->process().err();
+  ASSERT_GT(d->feed_port(), 0);
+  Conn plotter;
+  ASSERT_TRUE(plotter.connect(d->feed_port()));
+  ASSERT_TRUE(plotter.send("START"));  // commands on the feed are ignored: no reply, no effect
+  usv_fusion::nmea::SampleDecoder decoder;
+  std::map<std::string, int> types;
+  int fixes = 0;
+  const double until = mono_s() + 20.0;
+  while (mono_s() < until && (types.size() < 4 || fixes < 3)) {
+    const auto l = plotter.line(1.0);
+    if (!l) continue;
+    ASSERT_EQ(l->rfind("$IN", 0), 0u) << "only fused NMEA on the feed: " << *l;
+    const auto r = decoder.decode(*l, 0.0);
+    ASSERT_EQ(r.error, usv_fusion::nmea::Error::none) << *l;  // checksum and fields valid
+    ++types[l->substr(3, 3)];
+    if (l->substr(3, 3) == "GGA" && r.count == 1 && std::get<usv_fusion::GpsFix>(r.samples[0]).has_position()) ++fixes;
+  }
+  EXPECT_EQ(types.size(), 4u);
+  for (const char* t : {"GGA", "RMC", "HDT", "VTG"}) EXPECT_GE(types[t], 1) << t;
+  EXPECT_GE(fixes, 3);
+  Conn admin;
+  ASSERT_TRUE(admin.connect(d->port()));
+  EXPECT_EQ(admin.command("STATUS"), "ERR auth") << "the control port still needs the token";
   EXPECT_EQ(d->terminate(), 0);
 }

@@ -9,6 +9,8 @@
 //     streams nothing for idle_timeout is closed;
 //   - with a token, every command before a successful AUTH gets "ERR auth"; after
 //     max_auth_failures failed AUTHs the client is closed.
+// Optionally a second, read-only port serves the fused NMEA to anything that connects, without
+// commands (a chart plotter such as OpenCPN reads NMEA over TCP and sends nothing).
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
@@ -32,6 +34,7 @@ struct ServerOptions {
   std::size_t client_buffer = 65536; // bytes queued per client before it counts as slow
   std::size_t max_line = 256;        // longest command line
   int max_auth_failures = 3;
+  double feed_hz = 0.0;              // the NMEA feed port's rate (0: every state)
 };
 
 class Session;
@@ -42,6 +45,8 @@ class ControlServer {
                 ServerOptions options, std::function<std::string()> status_json, std::function<std::string()> state_json);
   ~ControlServer();
 
+  /// Adds the read-only NMEA feed port (before start()).
+  void add_nmea_feed(boost::asio::ip::tcp::acceptor acceptor);
   /// Starts accepting (call before io.run()).
   void start();
   /// From any thread: closes the acceptor and every client, then lets io.run() return.
@@ -49,7 +54,7 @@ class ControlServer {
 
  private:
   friend class Session;
-  void accept();
+  void accept(boost::asio::ip::tcp::acceptor& acceptor, bool feed);
   void wait_stream();
   void drain_stream();
   void sweep();
@@ -57,6 +62,7 @@ class ControlServer {
 
   boost::asio::io_context& io_;
   boost::asio::ip::tcp::acceptor acceptor_;
+  std::unique_ptr<boost::asio::ip::tcp::acceptor> feed_acceptor_;
   Pipeline& pipe_;
   ServerOptions opt_;
   std::function<std::string()> status_json_, state_json_;

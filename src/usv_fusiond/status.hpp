@@ -15,6 +15,7 @@ namespace usv_fusiond {
 struct DaemonInfo {
   std::string version;
   std::string listen;         // actual address and port
+  std::string nmea_listen;    // the read-only NMEA feed's, when there is one
   std::string record_path;    // empty: not recording
   bool auth_required = false;
   bool memory_locked = false;

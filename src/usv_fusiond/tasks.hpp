@@ -43,6 +43,7 @@ class FusionTask {
   std::atomic<bool> stop_{false};
   FusionSnapshot snap_;
   usv_fusion::NavState last_state_;
+  double last_gga_t_ = -1e9;
   bool pushed_ = false;
 };
 
@@ -91,7 +92,7 @@ class StatusTask {
   bool draw_;
   std::int64_t period_ns_;
   std::atomic<bool> stop_{false};
-  static constexpr int kWindow = 4;  // rate over the last 4 periods (2 s)
+  static constexpr int kWindow = 11;  // rate over the last 10 periods (5 s)
   std::int64_t t_hist_[kWindow] = {};
   std::uint64_t n_hist_[kNumRoles][kWindow] = {};
   int ticks_ = 0;

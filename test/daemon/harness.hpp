@@ -372,10 +372,12 @@ class Daemon {
     if (!ok_) return false;
     const bool up = eventually([this] { return fs::exists(port_file_) || !proc_.running(); }, timeout_s);
     if (!up || !fs::exists(port_file_)) return false;
-    std::ifstream(port_file_) >> port_;
+    std::ifstream in(port_file_);
+    in >> port_ >> feed_port_;
     return port_ > 0;
   }
   int port() const { return port_; }
+  int feed_port() const { return feed_port_; }  // --nmea-listen's, when given
   Process& process() { return proc_; }
 
   /// SIGTERM and the exit code.
@@ -388,7 +390,7 @@ class Daemon {
   fs::path port_file_;
   Process proc_;
   bool ok_ = false;
-  int port_ = 0;
+  int port_ = 0, feed_port_ = 0;
 };
 
 /// A device's entry in STATUS by role.
