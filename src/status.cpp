@@ -320,10 +320,9 @@ const char* quality_text(int q) {
 std::string render_status_screen(const StatusData& s, int width) {
   std::string out;
   const int up = static_cast<int>(s.uptime_s);
-  line(out, width, "usv_fusiond %s   up %d:%02d:%02d   %s   control %s%s%s   clients %d   %s", s.info.version.c_str(),
-       up / 3600, (up / 60) % 60, up % 60, s.acquiring ? "ACQUIRING" : "STOPPED (send START)", s.info.listen.c_str(),
-       s.info.nmea_listen.empty() ? "" : "   NMEA ", s.info.nmea_listen.c_str(), s.clients,
-       s.recording ? "recording" : "not recording");
+  line(out, width, "usv_fusiond %s  up %d:%02d:%02d  %s  control %s%s%s  %s", s.info.version.c_str(), up / 3600,
+       (up / 60) % 60, up % 60, s.acquiring ? "ACQUIRING" : "STOPPED (send START)", s.info.listen.c_str(),
+       s.info.nmea_listen.empty() ? "" : "  NMEA ", s.info.nmea_listen.c_str(), s.recording ? "recording" : "not recording");
   line(out, width, "%s", "");
   line(out, width, "%-8s %-26s %-5s %8s %10s %7s %8s %8s %6s %7s %7s", "sensor", "device", "link", "lines/s", "lines",
        "errors", "stopped", "overflow", "age s", "replugs", "gap s");

@@ -354,3 +354,27 @@ TEST(DaemonFaults, BadArgumentsAreClearErrors) {
     EXPECT_NE(d.process().err().find(c.message), std::string::npos) << d.process().err();
   }
 }
+
+TEST(DaemonFaults, StatusScreenOnlyOnATerminal) {
+  if (!have_programs()) GTEST_SKIP();
+  Scratch dir("screen");
+  PtySensor gps(dir / "gps");
+  {
+    Daemon d(dir, {"--gps", (dir / "gps").string()}, {}, "auto", /*status_off=*/false);  // stdout is a file
+    ASSERT_TRUE(d.ready()) << d.process().err();
+    sleep_s(1.2);
+    EXPECT_EQ(d.terminate(), 0);
+    EXPECT_EQ(d.process().out(), "") << "the status screen must stay silent when stdout is not a terminal";
+  }
+  {
+    Daemon d(dir, {"--gps", (dir / "gps").string(), "--status", "on"}, {}, "on", false);
+    ASSERT_TRUE(d.ready()) << d.process().err();
+    sleep_s(1.2);
+    EXPECT_EQ(d.terminate(), 0);
+    const std::string out = d.process().out();
+    EXPECT_NE(out.find("usv_fusiond"), std::string::npos);
+    EXPECT_NE(out.find("STOPPED (send START)"), std::string::npos);
+    EXPECT_NE(out.find("acquisition"), std::string::npos) << "the task table";
+    EXPECT_NE(out.find("\x1b[?1049l"), std::string::npos) << "the terminal is restored at exit";
+  }
+}

@@ -351,7 +351,8 @@ class Conn {
 /// usv_fusiond as a child process, listening on a free loopback port.
 class Daemon {
  public:
-  Daemon(const Scratch& dir, std::vector<std::string> args, std::vector<std::string> prefix = {}, std::string name = "daemon")
+  Daemon(const Scratch& dir, std::vector<std::string> args, std::vector<std::string> prefix = {}, std::string name = "daemon",
+         bool status_off = true)
       : port_file_(dir / (name + ".port")) {
     std::vector<std::string> argv = std::move(prefix);
     argv.push_back(daemon_exe().string());
@@ -361,8 +362,10 @@ class Daemon {
     }
     argv.push_back("--port-file");
     argv.push_back(port_file_.string());
-    argv.push_back("--status");
-    argv.push_back("off");
+    if (status_off) {
+      argv.push_back("--status");
+      argv.push_back("off");
+    }
     for (auto& a : args) argv.push_back(a);
     ok_ = proc_.start(argv, dir / (name + ".out"), dir / (name + ".err"));
   }
