@@ -14,7 +14,7 @@
 
 using namespace usv_fusiond;
 
-TEST(Endpoint, ParsesHostsAndPorts) {
+TEST(DaemonEndpoint, ParsesHostsAndPorts) {
   Endpoint e;
   std::string err;
   ASSERT_TRUE(parse_endpoint("127.0.0.1:7000", e, err)) << err;
@@ -31,7 +31,7 @@ TEST(Endpoint, ParsesHostsAndPorts) {
   EXPECT_FALSE(parse_endpoint("0.0.0.0:0", e, err, /*allow_port_zero=*/false));
 }
 
-TEST(Endpoint, RejectsMalformedWithAReason) {
+TEST(DaemonEndpoint, RejectsMalformedWithAReason) {
   Endpoint e;
   std::string err;
   for (const char* bad : {"", "7000", ":7000", "host:", "host:65536", "host:-1", "host:12a", "host:+80",
@@ -41,7 +41,7 @@ TEST(Endpoint, RejectsMalformedWithAReason) {
   }
 }
 
-TEST(Endpoint, LoopbackLiterals) {
+TEST(DaemonEndpoint, LoopbackLiterals) {
   EXPECT_TRUE(is_loopback_literal("127.0.0.1"));
   EXPECT_TRUE(is_loopback_literal("127.1.2.3"));
   EXPECT_TRUE(is_loopback_literal("localhost"));
@@ -53,7 +53,7 @@ TEST(Endpoint, LoopbackLiterals) {
   EXPECT_FALSE(is_loopback_literal("1270.0.0.1"));
 }
 
-TEST(DeviceSpec, SerialWithAndWithoutBaud) {
+TEST(DaemonDeviceSpec, SerialWithAndWithoutBaud) {
   DeviceSpec d;
   std::string err;
   ASSERT_TRUE(parse_device_spec("/dev/ttyUSB0", 4800, d, err)) << err;
@@ -69,7 +69,7 @@ TEST(DeviceSpec, SerialWithAndWithoutBaud) {
   EXPECT_EQ(d.baud, 9600u);
 }
 
-TEST(DeviceSpec, TcpAndLog) {
+TEST(DaemonDeviceSpec, TcpAndLog) {
   DeviceSpec d;
   std::string err;
   ASSERT_TRUE(parse_device_spec("tcp:192.168.4.1:10110", 4800, d, err)) << err;
@@ -85,7 +85,7 @@ TEST(DeviceSpec, TcpAndLog) {
   EXPECT_DOUBLE_EQ(d.speed, 2.5);
 }
 
-TEST(DeviceSpec, RejectsWithAReason) {
+TEST(DaemonDeviceSpec, RejectsWithAReason) {
   DeviceSpec d;
   std::string err;
   for (const char* bad : {"", "@9600", "/dev/ttyS0@12345", "/dev/ttyS0@0", "/dev/ttyS0@99999999999", "tcp:", "tcp:host",
@@ -96,7 +96,7 @@ TEST(DeviceSpec, RejectsWithAReason) {
   }
 }
 
-TEST(Command, EveryVerb) {
+TEST(DaemonCommand, EveryVerb) {
   Command c;
   ASSERT_EQ(parse_command("START", c), CommandError::none);
   EXPECT_EQ(c.verb, Verb::start);
@@ -122,7 +122,7 @@ TEST(Command, EveryVerb) {
   EXPECT_EQ(c.format, StreamFormat::off);
 }
 
-TEST(Command, EveryErrorClass) {
+TEST(DaemonCommand, EveryErrorClass) {
   Command c;
   EXPECT_EQ(parse_command("", c), CommandError::empty);
   EXPECT_EQ(parse_command(" \t \r", c), CommandError::empty);
@@ -150,7 +150,7 @@ TEST(Command, EveryErrorClass) {
     EXPECT_STRNE(to_string(e), "unknown");
 }
 
-TEST(Command, RandomBytesNeverCrashAndAlwaysClassify) {
+TEST(DaemonCommand, RandomBytesNeverCrashAndAlwaysClassify) {
   std::mt19937 rng(5);
   const std::string alphabet = "STARTOPUQIGEWMjsonmeaf0123456789.- \t\r\x01\xff";
   Command c;
@@ -169,7 +169,7 @@ TEST(Command, RandomBytesNeverCrashAndAlwaysClassify) {
   EXPECT_GE(ok, 0);
 }
 
-TEST(LineAssembler, SplitsAnyChunkingAndStripsCr) {
+TEST(DaemonLineAssembler, SplitsAnyChunkingAndStripsCr) {
   const std::string input = "START\r\nSTATUS\nGET\r\n\nQUI";
   for (std::size_t chunk = 1; chunk <= input.size(); ++chunk) {
     LineAssembler a(64);
@@ -188,7 +188,7 @@ TEST(LineAssembler, SplitsAnyChunkingAndStripsCr) {
   }
 }
 
-TEST(LineAssembler, OverlongLineIsReportedOnceAndTheNextLineIsIntact) {
+TEST(DaemonLineAssembler, OverlongLineIsReportedOnceAndTheNextLineIsIntact) {
   LineAssembler a(16);
   std::vector<std::pair<std::string, bool>> got;
   auto f = [&](std::string_view l, bool too_long) { got.emplace_back(std::string(l), too_long); };
