@@ -11,6 +11,7 @@
 
 #include "usv_fusiond/clock.hpp"
 #include "usv_fusiond/command.hpp"
+#include "usv_fusiond/handler_memory.hpp"
 #include "usv_fusiond/line_assembler.hpp"
 
 namespace asio = boost::asio;
@@ -98,9 +99,9 @@ class Session : public std::enable_shared_from_this<Session> {
  private:
   void read() {
     auto self = shared_from_this();
-    socket_.async_read_some(asio::buffer(rbuf_), [self](const boost::system::error_code& ec, std::size_t n) {
-      self->on_read(ec, n);
-    });
+    socket_.async_read_some(asio::buffer(rbuf_), bind_memory(read_mem_, [self](const boost::system::error_code& ec, std::size_t n) {
+                              self->on_read(ec, n);
+                            }));
   }
 
   void on_read(const boost::system::error_code& ec, std::size_t n) {
@@ -197,9 +198,9 @@ class Session : public std::enable_shared_from_this<Session> {
     writing_ = true;
     write_start_ns_ = mono_ns();
     auto self = shared_from_this();
-    asio::async_write(socket_, asio::buffer(inflight_), [self](const boost::system::error_code& ec, std::size_t n) {
-      self->on_written(ec, n);
-    });
+    asio::async_write(socket_, asio::buffer(inflight_), bind_memory(write_mem_, [self](const boost::system::error_code& ec, std::size_t n) {
+                        self->on_written(ec, n);
+                      }));
   }
 
   void on_written(const boost::system::error_code& ec, std::size_t n) {
@@ -213,6 +214,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   ControlServer& srv_;
+  HandlerMemory read_mem_, write_mem_;  // declared before the socket: they outlive its operations
   tcp::socket socket_;
   std::size_t slot_;
   LineAssembler lines_;
@@ -319,11 +321,11 @@ void ControlServer::release(std::size_t slot) {
 
 void ControlServer::wait_stream() {
   stream_fd_.async_read_some(asio::buffer(&wake_value_, sizeof wake_value_),
-                             [this](const boost::system::error_code& ec, std::size_t) {
+                             bind_memory(stream_mem_, [this](const boost::system::error_code& ec, std::size_t) {
                                if (ec || stopping_) return;
                                drain_stream();
                                wait_stream();
-                             });
+                             }));
 }
 
 void ControlServer::drain_stream() {

@@ -22,6 +22,7 @@
 #include <memory>
 #include <string>
 
+#include "usv_fusiond/handler_memory.hpp"
 #include "usv_fusiond/pipeline.hpp"
 
 namespace usv_fusiond {
@@ -66,6 +67,7 @@ class ControlServer {
   Pipeline& pipe_;
   ServerOptions opt_;
   std::function<std::string()> status_json_, state_json_;
+  HandlerMemory stream_mem_;  // before stream_fd_: it outlives the descriptor's operation
   boost::asio::posix::stream_descriptor stream_fd_;
   boost::asio::steady_timer sweep_timer_;
   std::array<std::shared_ptr<Session>, kMaxClients> slots_;
