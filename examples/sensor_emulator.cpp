@@ -132,10 +132,14 @@ struct Port {
     fd = slave = -1;
   }
 
-  /// Bytes written but not yet read by the daemon (pty only).
+  /// Bytes written but not yet read by the daemon (pty only). FIONREAD alone misses bytes still
+  /// in the pty's flip buffer; a poll() of the slave first makes the kernel move them in.
   int unread() const {
+    if (slave < 0) return 0;
+    pollfd p{slave, POLLIN, 0};
+    ::poll(&p, 1, 0);
     int n = 0;
-    if (slave < 0 || ioctl(slave, FIONREAD, &n) != 0) return 0;
+    if (ioctl(slave, FIONREAD, &n) != 0) return 0;
     return n;
   }
 

@@ -90,7 +90,12 @@ while [ "$(date +%s)" -lt "$END" ] && kill -0 "$DAEMON_PID" 2>/dev/null; do
 done
 
 kill "$CHURN_PID" 2>/dev/null || true
-sleep 2
+# Once the last clients have gone (a never-reading one lives 40 s), the descriptors left.
+for _ in $(seq 60); do
+  [ "$(client STATUS 2>/dev/null | sed -n 's/.*"connected":\([0-9]*\),"dropped_slow".*/\1/p' | head -1)" = "1" ] && break
+  sleep 1
+done
+echo "$(ls /proc/$DAEMON_PID/fd | wc -l)" > "$OUT/fds_end"
 kill -TERM "$EMU_PID"; wait "$EMU_PID" || true      # the emulator drains, then writes its final counts
 sleep 1
 client STATUS | grep "^OK {" | sed "s/^OK //" > "$OUT/status_end.json"
@@ -112,8 +117,9 @@ dur = int(rows[-1]["t_s"]) if rows else 0
 print(f"soak: {dur} s at 10x nominal rates, {emu['records']} sentences due, daemon exit {rc}")
 warm = [r for r in rows if int(r["t_s"]) >= 120] or rows
 rss = [int(r["rss_kb"]) for r in warm]; fds = [int(r["fds"]) for r in warm]
-# Descriptors other than client sockets (the sample's STATUS connection is among the clients).
-base = [int(r["fds"]) - int(r["clients"] or 0) for r in warm]
+# Descriptors other than client sockets. The sample's own STATUS connection is counted among the
+# clients but opened after the descriptors were counted: the daemon's own are base + 1.
+base = [int(r["fds"]) - int(r["clients"] or 0) + 1 for r in warm]
 t = [int(r["t_s"]) for r in warm]
 n = len(t); mt = sum(t) / n; mr = sum(rss) / n
 slope = sum((a - mt) * (b - mr) for a, b in zip(t, rss)) / max(1e-9, sum((a - mt) ** 2 for a in t))
@@ -123,7 +129,10 @@ print(f"descriptors after warm-up: first {fds[0]}, last {fds[-1]}, min {min(fds)
 cpu = float(rows[-1]["cpu_s"]) - float(rows[0]["cpu_s"]); span = int(rows[-1]["t_s"]) - int(rows[0]["t_s"])
 print(f"CPU: {cpu:.1f} s over {span} s = {100*cpu/max(1,span):.2f} % of one core")
 check(max(rss) - rss[0] < 2048, "resident memory flat (max - first after warm-up < 2 MiB)")
-check(base[-1] <= base[0] and max(base) - min(base) <= 2, "no descriptor leak (descriptors besides client sockets constant)")
+fds_end = int(open(out + "/fds_end").read())
+print(f"descriptors at the end, with no client left: {fds_end} (first sample without client sockets: {base[0]})")
+check(max(base) - min(base) <= 2 and fds_end <= base[0] + 1,  # (+1: the last STATUS socket may not be closed yet)
+      "no descriptor leak (besides client sockets: within 2 throughout; at the end as at the start)")
 devs = {d["role"]: d for d in st["devices"]}
 total = 0
 for role, p in emu["ports"].items():

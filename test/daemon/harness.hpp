@@ -190,9 +190,14 @@ class PtySensor {
     ::unlink(link_.c_str());
   }
 
+  /// Bytes not yet read. FIONREAD alone misses bytes still in the pty's flip buffer; a poll()
+  /// of the slave first makes the kernel move them in.
   int unread() const {
+    if (slave_ < 0) return 0;
+    pollfd p{slave_, POLLIN, 0};
+    ::poll(&p, 1, 0);
     int n = 0;
-    if (slave_ >= 0) ioctl(slave_, FIONREAD, &n);
+    ioctl(slave_, FIONREAD, &n);
     return n;
   }
 
