@@ -10,11 +10,11 @@
 // away from the grid, so the triggering sentence is known: the first one written after t_k.
 // Latency = client receive time - that write's completion time (both CLOCK_MONOTONIC).
 // CPU = the daemon's threads' time on CPU (/proc/PID/task/*/schedstat) / wall time.
-// Also from the receive stamp: the daemon records what it received (--record), so the latency
+// Also from the receive stamp: when the daemon records what it received (--record), the latency
 // from the triggering sentence's receive time to the client (int_*) separates the daemon from
 // the kernel's tty layer. BM_PtyBaseline measures the kernel's part alone: the same writes to a
-// pseudo-terminal, read by a SCHED_FIFO thread. Arguments: the daemon's output rate (--rate),
-// and the CPU its tasks run on (--cpu; -1: not pinned).
+// pseudo-terminal, read by a SCHED_FIFO thread. Arguments: rate = the daemon's output rate
+// (--rate), cpu = the CPU its tasks run on (--cpu; -1: not pinned), record = with --record.
 #include <benchmark/benchmark.h>
 
 #include <arpa/inet.h>
@@ -120,6 +120,7 @@ double percentile(std::vector<double> v, double q) {
 void BM_DaemonLatencyAndCpu(benchmark::State& state) {
   const int rate = static_cast<int>(state.range(0));
   const int cpu = static_cast<int>(state.range(1));
+  const bool record = state.range(2) != 0;
   const double seconds = 20.0, warmup = 3.0;
   const fs::path exe = daemon_path();
   if (!fs::exists(exe)) {
@@ -156,8 +157,11 @@ void BM_DaemonLatencyAndCpu(benchmark::State& state) {
     fs::remove(port_file);
     std::vector<std::string> argv = {exe.string(), "--gps", (dir / "gps").string(), "--compass", (dir / "compass").string(),
                                      "--imu", (dir / "imu").string(), "--listen", "127.0.0.1:0", "--port-file",
-                                     port_file.string(), "--status", "off", "--autostart", "--rate", std::to_string(rate),
-                                     "--record", (dir / "rec.log").string()};
+                                     port_file.string(), "--status", "off", "--autostart", "--rate", std::to_string(rate)};
+    if (record) {
+      argv.push_back("--record");
+      argv.push_back((dir / "rec.log").string());
+    }
     if (cpu >= 0) {
       argv.push_back("--cpu");
       argv.push_back(std::to_string(cpu));
@@ -294,10 +298,13 @@ void BM_DaemonLatencyAndCpu(benchmark::State& state) {
 }
 
 BENCHMARK(BM_DaemonLatencyAndCpu)
-    ->Args({10, -1})
-    ->Args({50, -1})
-    ->Args({10, 1})
-    ->Args({50, 1})
+    ->ArgNames({"rate", "cpu", "record"})
+    ->Args({10, -1, 0})
+    ->Args({10, -1, 1})
+    ->Args({50, -1, 1})
+    ->Args({10, 1, 0})
+    ->Args({10, 1, 1})
+    ->Args({50, 1, 1})
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);

@@ -80,14 +80,16 @@ void FusionTask::drain() {
     if (record_) {
       if (pipe_.records.push(item)) {
         ++snap_.records_queued;
-        pushed_ = true;
       } else {
         ++snap_.record_overflows;
       }
     }
   });
   if (release < 0) return;
-  if (pushed_) pipe_.output_wake.notify();
+  // The output task is woken for states at once; records alone wait for the next state, its 1 s
+  // flush or a quarter-full queue (one wake-up per line would cost more than all the rest).
+  const std::size_t records_pending = Pipeline::kRecordCapacity - pipe_.records.write_available();
+  if (pushed_ || records_pending >= kRecordWakeThreshold) pipe_.output_wake.notify();
   publish();
   pipe_.tasks[kTaskFusion].record(release, start, mono_ns());
 }

@@ -210,7 +210,8 @@ struct Pipeline {
 
   boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<8192>> lines;     // acquisition -> fusion
   boost::lockfree::spsc_queue<StateItem, boost::lockfree::capacity<1024>> states;   // fusion -> output
-  boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<16384>> records;  // fusion -> output
+  static constexpr std::size_t kRecordCapacity = 16384;
+  boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<kRecordCapacity>> records;  // fusion -> output
   boost::lockfree::spsc_queue<NetItem, boost::lockfree::capacity<1024>> net;        // output -> command
   Wakeup fusion_wake, output_wake, net_wake;
 

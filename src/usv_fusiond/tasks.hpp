@@ -36,6 +36,7 @@ class FusionTask {
   void drain();
   void publish();
 
+  static constexpr std::size_t kRecordWakeThreshold = 4096;
   Pipeline& pipe_;
   usv_fusion::FusionEngine engine_;
   usv_fusion::Replay<usv_fusion::FusionEngine> replay_;
