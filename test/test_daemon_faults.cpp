@@ -258,10 +258,13 @@ TEST(DaemonFaults, RealtimeRefusedFallsBackToNormalSchedulingWithAWarning) {
   write_log((dir / "in.log").string(), scenario_records(10.0));
   const std::string src = "log:" + (dir / "in.log").string() + "@5x";
   // Without CAP_SYS_NICE and CAP_IPC_LOCK, and with RLIMIT_RTPRIO = RLIMIT_MEMLOCK = 0, the kernel
-  // refuses SCHED_FIFO and mlockall (EPERM / ENOMEM), root or not.
-  Daemon d(dir, {"--gps", src, "--compass", src, "--imu", src, "--autostart"},
-           {"/usr/bin/prlimit", "--rtprio=0", "--memlock=0", "/usr/bin/setpriv", "--bounding-set=-sys_nice,-ipc_lock",
-            "--inh-caps=-sys_nice,-ipc_lock"});
+  // refuses SCHED_FIFO and mlockall (EPERM / ENOMEM), root or not. (Only root can drop the
+  // capabilities; anyone else has none to drop.)
+  std::vector<std::string> prefix = {"/usr/bin/prlimit", "--rtprio=0", "--memlock=0"};
+  if (::geteuid() == 0)
+    for (const char* a : {"/usr/bin/setpriv", "--bounding-set=-sys_nice,-ipc_lock", "--inh-caps=-sys_nice,-ipc_lock"})
+      prefix.push_back(a);
+  Daemon d(dir, {"--gps", src, "--compass", src, "--imu", src, "--autostart"}, prefix);
   ASSERT_TRUE(d.ready()) << d.process().err();
   ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "imu"), "lines") > 50; }, 20)) << "it still works";
   const auto st = status_of(d);
