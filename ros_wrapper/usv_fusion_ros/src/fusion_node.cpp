@@ -1,0 +1,363 @@
+#include "usv_fusion_ros/fusion_node.hpp"
+
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <diagnostic_msgs/KeyValue.h>
+#include <GeographicLib/UTMUPS.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string_view>
+
+namespace usv_fusion_ros {
+
+namespace {
+
+constexpr const char* kInputNames[FusionNode::kNumInputs] = {"fix", "vel", "heading", "imu/data", "nmea_sentence"};
+
+// Subscriber queues: a second of the fastest sensor, so that a busy moment drops nothing.
+constexpr std::uint32_t kImuQueue = 1000;
+constexpr std::uint32_t kQueue = 100;
+
+void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, const std::string& value) {
+  diagnostic_msgs::KeyValue kv;
+  kv.key = key;
+  kv.value = value;
+  s.values.push_back(kv);
+}
+void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, std::uint64_t v) { add(s, key, std::to_string(v)); }
+void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  add(s, key, std::string(b));
+}
+
+}  // namespace
+
+FusionNode::Settings FusionNode::load(const ros::NodeHandle& pnh) {
+  Settings s;
+  load_params(pnh, s.engine, s.node);
+  return s;
+}
+
+FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh),
+      pnh_(pnh),
+      settings_(load(pnh_)),
+      engine_(settings_.engine),
+      decoder_(usv_fusion::nmea::DecodeOptions{settings_.node.nmea_lenient_checksum}),
+      tf_listener_(tf_buffer_),
+      mounts_(tf_buffer_, settings_.node.frames.base) {
+  const auto& c = engine_.config();
+  ROS_INFO("usv_fusion_node: odom frame '%s', base frame '%s', %.1f Hz, tf %s, heading convention %s, ENU origin %s",
+           p_.frames.odom.c_str(), p_.frames.base.c_str(), p_.frequency, p_.publish_tf ? "on" : "off",
+           p_.heading == HeadingConvention::enu ? "enu" : "compass",
+           c.datum.use_configured ? ("the datum " + std::to_string(c.datum.lat_deg) + ", " + std::to_string(c.datum.lon_deg)).c_str()
+                                  : "the first good fix");
+
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry/filtered", 50);
+  fix_pub_ = nh_.advertise<sensor_msgs::NavSatFix>("fix/filtered", 50);
+  diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 10);
+
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  fix_sub_ = nh_.subscribe("fix", kQueue, &FusionNode::on_fix, this, hints);
+  vel_sub_ = nh_.subscribe("vel", kQueue, &FusionNode::on_vel, this, hints);
+  heading_sub_ = nh_.subscribe("heading", kQueue, &FusionNode::on_heading, this, hints);
+  imu_sub_ = nh_.subscribe("imu/data", kImuQueue, &FusionNode::on_imu, this, hints);
+  if (p_.use_nmea_sentence) nmea_sub_ = nh_.subscribe("nmea_sentence", kQueue, &FusionNode::on_nmea, this, hints);
+
+  diag_timer_ = nh_.createTimer(ros::Duration(p_.diagnostics_period_s), &FusionNode::on_diagnostics, this);
+
+  if (p_.publish_map_tf) {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = ros::Time::now();
+    t.header.frame_id = p_.map_frame;
+    t.child_frame_id = p_.frames.odom;
+    t.transform.rotation.w = 1.0;
+    static_broadcaster_.sendTransform(t);
+  }
+}
+
+// ---- inputs --------------------------------------------------------------------------------
+
+void FusionNode::refuse(Input in, Refusal r, const char* detail) {
+  ++counters_[in].refused[static_cast<std::size_t>(r)];
+  ROS_WARN_THROTTLE(10.0, "usv_fusion_node: %s message refused (%s)%s%s", kInputNames[in], refusal_name(r),
+                    detail ? ": " : "", detail ? detail : "");
+}
+
+template <class Sample> void FusionNode::push(Input in, const Sample& s) {
+  engine_.push(s);
+  ++counters_[in].pushed;
+  maybe_publish();
+}
+
+void FusionNode::on_fix(const sensor_msgs::NavSatFixConstPtr& m) {
+  auto& c = counters_[kFix];
+  ++c.received;
+  c.last_receipt = ros::Time::now();
+  if (m->header.stamp.isZero()) return refuse(kFix, Refusal::no_stamp);
+  usv_fusion::GpsFix f;
+  if (const Refusal r = to_fix(*m, time_base_.to_engine(m->header.stamp), f); r != Refusal::none) return refuse(kFix, r);
+  push(kFix, f);
+}
+
+void FusionNode::on_vel(const geometry_msgs::TwistStampedConstPtr& m) {
+  auto& c = counters_[kVel];
+  ++c.received;
+  c.last_receipt = ros::Time::now();
+  if (m->header.stamp.isZero()) return refuse(kVel, Refusal::no_stamp);
+  usv_fusion::GpsVelocity v;
+  if (const Refusal r = to_velocity(*m, time_base_.to_engine(m->header.stamp), v); r != Refusal::none)
+    return refuse(kVel, r);
+  push(kVel, v);
+}
+
+void FusionNode::on_heading(const geometry_msgs::QuaternionStampedConstPtr& m) {
+  auto& c = counters_[kHeading];
+  ++c.received;
+  c.last_receipt = ros::Time::now();
+  if (m->header.stamp.isZero()) return refuse(kHeading, Refusal::no_stamp);
+  Eigen::Quaterniond mount;
+  if (!mounts_.rotation(m->header.frame_id, c.last_receipt, mount))
+    return refuse(kHeading, Refusal::no_transform, mounts_.error().c_str());
+  usv_fusion::CompassHeading h;
+  const Refusal r = to_heading(*m, time_base_.to_engine(m->header.stamp), p_.heading, yaw_of(mount), h);
+  if (r != Refusal::none) return refuse(kHeading, r);
+  push(kHeading, h);
+}
+
+void FusionNode::on_imu(const sensor_msgs::ImuConstPtr& m) {
+  auto& c = counters_[kImu];
+  ++c.received;
+  c.last_receipt = ros::Time::now();
+  if (m->header.stamp.isZero()) return refuse(kImu, Refusal::no_stamp);
+  Eigen::Quaterniond mount;
+  if (!mounts_.rotation(m->header.frame_id, c.last_receipt, mount))
+    return refuse(kImu, Refusal::no_transform, mounts_.error().c_str());
+  usv_fusion::ImuSample s;
+  if (const Refusal r = to_imu(*m, time_base_.to_engine(m->header.stamp), mount, s); r != Refusal::none)
+    return refuse(kImu, r);
+  // The body yaw rate for the odometry's twist, with the variance the driver gave (0: unknown).
+  const Eigen::Matrix3d r = mount.toRotationMatrix();
+  const double var_zz = (r * Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+                                 m->angular_velocity_covariance.data()) * r.transpose())(2, 2);
+  yaw_rate_rps_ = s.gyro_rps.z();
+  yaw_rate_var_ = var_zz > 0.0 && std::isfinite(var_zz) ? var_zz : kUnknownVariance;
+  push(kImu, s);
+}
+
+void FusionNode::on_nmea(const std_msgs::StringConstPtr& m) {
+  auto& c = counters_[kNmea];
+  ++c.received;
+  c.last_receipt = ros::Time::now();
+  // std_msgs/String has no header: the receive time is the sentence's stamp (as for a serial line).
+  if (c.last_receipt.isZero()) return refuse(kNmea, Refusal::no_stamp);
+  const auto r = decoder_.decode(std::string_view(m->data), time_base_.to_engine(c.last_receipt));
+  if (!r.ok()) {
+    ROS_WARN_THROTTLE(10.0, "usv_fusion_node: nmea_sentence rejected by the decoder (%s): %s",
+                      usv_fusion::nmea::to_string(r.error), m->data.c_str());
+    return;  // counted by the decoder, reported in diagnostics
+  }
+  for (int i = 0; i < r.count; ++i) {
+    engine_.push(r.samples[static_cast<std::size_t>(i)]);
+    ++c.pushed;
+  }
+  maybe_publish();
+}
+
+// ---- outputs -------------------------------------------------------------------------------
+
+void FusionNode::maybe_publish() {
+  if (!engine_.initialised()) return;
+  const double t = engine_.time();
+  if (have_tick_ && t < last_published_t_) have_tick_ = false;  // the engine's time went back (new time base)
+  if (have_tick_ && t < static_cast<double>(next_tick_) / p_.frequency - 1e-9) return;
+  const usv_fusion::NavState s = engine_.state();
+  if (!s.valid()) return;
+  publish(s);
+  have_tick_ = true;
+  last_published_t_ = t;
+  next_tick_ = static_cast<long long>(std::floor(t * p_.frequency + 1e-6)) + 1;
+}
+
+void FusionNode::publish(const usv_fusion::NavState& s) {
+  const ros::Time stamp = time_base_.to_ros(s.t);
+  const bool imu_ok = (s.flags & usv_fusion::kNavImuOk) != 0;
+  const double rate = imu_ok ? yaw_rate_rps_ - s.yaw_rate_bias_rps : 0.0;
+  to_odometry(s, stamp, p_.frames, rate, imu_ok ? yaw_rate_var_ : kUnknownVariance, odom_msg_);
+  odom_pub_.publish(odom_msg_);
+  if (p_.publish_tf) {
+    to_transform(s, stamp, p_.frames, tf_msg_);
+    tf_broadcaster_.sendTransform(tf_msg_);
+  }
+  to_navsatfix(s, stamp, p_.frames.base, fix_msg_);
+  fix_pub_.publish(fix_msg_);
+  ++published_;
+  if (p_.publish_utm_tf) publish_static_frames(s);
+}
+
+void FusionNode::publish_static_frames(const usv_fusion::NavState& s) {
+  const std::pair<double, double> origin{s.origin_lat_deg, s.origin_lon_deg};
+  if (static_origin_ && *static_origin_ == origin) return;
+  static_origin_ = origin;
+  int zone = 0;
+  bool north = true;
+  double x = 0, y = 0, gamma_deg = 0, k = 0;
+  try {
+    GeographicLib::UTMUPS::Forward(origin.first, origin.second, zone, north, x, y, gamma_deg, k);
+  } catch (const std::exception& e) {
+    ROS_ERROR("usv_fusion_node: no UTM coordinates for the origin %.7f, %.7f: %s", origin.first, origin.second, e.what());
+    return;
+  }
+  // The ENU frame's x axis is true East; UTM's y axis is grid North, which lies gamma clockwise of
+  // true North. So map is utm turned by +gamma (counter-clockwise), placed at the origin.
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = time_base_.to_ros(s.t);
+  t.header.frame_id = p_.utm_frame;
+  t.child_frame_id = p_.map_frame;
+  t.transform.translation.x = x;
+  t.transform.translation.y = y;
+  t.transform.rotation = yaw_quaternion(usv_fusion::deg2rad(gamma_deg));
+  static_broadcaster_.sendTransform(t);
+  ROS_INFO("usv_fusion_node: %s -> %s: UTM zone %d%s, E %.3f N %.3f, convergence %.4f deg, scale %.6f",
+           p_.utm_frame.c_str(), p_.map_frame.c_str(), zone, north ? "N" : "S", x, y, gamma_deg, k);
+}
+
+// ---- diagnostics ---------------------------------------------------------------------------
+
+void FusionNode::on_diagnostics(const ros::TimerEvent&) {
+  diagnostic_msgs::DiagnosticArray a;
+  const ros::Time now = ros::Time::now();
+  a.header.stamp = now;
+  fill_diagnostics(a, now);
+  diag_pub_.publish(a);
+}
+
+void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const ros::Time& now) {
+  using diagnostic_msgs::DiagnosticStatus;
+  const auto& cfg = engine_.config();
+  const auto& k = engine_.counters();
+  const std::string hw = ros::this_node::getName();
+
+  // The engine's flags at the current time (its timeouts run on), unless the clock is so far from
+  // the data that predicting there means nothing (then: the state at the last sample).
+  usv_fusion::NavState s = engine_.state();
+  double age = 0.0;
+  if (time_base_.set()) {
+    const double t_now = (now - time_base_.to_ros(0.0)).toSec();
+    age = t_now - engine_.time();
+    if (age > 0.0 && age <= cfg.timing.max_gap_s) s = engine_.state_at(t_now);
+  }
+
+  DiagnosticStatus f;
+  f.name = "usv_fusion: filter";
+  f.hardware_id = hw;
+  if (!s.valid()) {
+    f.level = DiagnosticStatus::WARN;
+    f.message = engine_.initialised() ? "fault: no valid state" : "initialising: waiting for a fix and a heading";
+  } else if (s.flags & usv_fusion::kNavFault) {
+    f.level = DiagnosticStatus::ERROR;
+    f.message = "filter fault since the last initialisation";
+  } else if (s.dead_reckoning()) {
+    f.level = DiagnosticStatus::WARN;
+    f.message = "dead reckoning: no GPS fix used within gps.timeout_s";
+  } else if (!(s.flags & usv_fusion::kNavCompassAided) || !(s.flags & usv_fusion::kNavImuOk)) {
+    f.level = DiagnosticStatus::WARN;
+    f.message = std::string("GPS aided") + ((s.flags & usv_fusion::kNavCompassAided) ? "" : ", no heading used within compass.timeout_s") +
+                ((s.flags & usv_fusion::kNavImuOk) ? "" : ", no IMU within imu.timeout_s");
+  } else {
+    f.level = DiagnosticStatus::OK;
+    f.message = "GPS aided, heading aided, IMU ok";
+  }
+  add(f, "initialised", std::string(s.valid() ? "true" : "false"));
+  add(f, "gps_aided", std::string((s.flags & usv_fusion::kNavGpsAided) ? "true" : "false"));
+  add(f, "compass_aided", std::string((s.flags & usv_fusion::kNavCompassAided) ? "true" : "false"));
+  add(f, "imu_ok", std::string((s.flags & usv_fusion::kNavImuOk) ? "true" : "false"));
+  add(f, "dead_reckoning", std::string(s.dead_reckoning() ? "true" : "false"));
+  add(f, "fault", std::string((s.flags & usv_fusion::kNavFault) ? "true" : "false"));
+  add(f, "flags", static_cast<std::uint64_t>(s.flags));
+  add(f, "seconds_since_last_sample", age);
+  add(f, "std_east_m", s.std_east_m);
+  add(f, "std_north_m", s.std_north_m);
+  add(f, "std_ve_mps", s.std_ve_mps);
+  add(f, "std_vn_mps", s.std_vn_mps);
+  add(f, "std_heading_deg", s.std_heading_deg);
+  add(f, "accel_bias_x_mps2", s.accel_bias_mps2.x());
+  add(f, "accel_bias_y_mps2", s.accel_bias_mps2.y());
+  add(f, "yaw_rate_bias_rps", s.yaw_rate_bias_rps);
+  add(f, "origin_lat_deg", s.origin_lat_deg);
+  add(f, "origin_lon_deg", s.origin_lon_deg);
+  add(f, "published", published_);
+  // The engine's counters: every sample it was given is in exactly one of the first group.
+  add(f, "samples", k.samples());
+  add(f, "imu_used", k.imu_used);
+  add(f, "imu_rejected", k.imu_rejected);
+  add(f, "gps_used", k.gps_used);
+  add(f, "gps_no_fix", k.gps_no_fix);
+  add(f, "gps_low_quality", k.gps_low_quality);
+  add(f, "gps_redundant", k.gps_redundant);
+  add(f, "gps_gated", k.gps_gated);
+  add(f, "velocity_used", k.velocity_used);
+  add(f, "velocity_unusable", k.velocity_unusable);
+  add(f, "velocity_redundant", k.velocity_redundant);
+  add(f, "velocity_gated", k.velocity_gated);
+  add(f, "gst_received", k.gst_received);
+  add(f, "compass_used", k.compass_used);
+  add(f, "compass_gated", k.compass_gated);
+  add(f, "waiting_for_init", k.waiting_for_init);
+  add(f, "out_of_order", k.out_of_order);
+  add(f, "non_finite", k.non_finite);
+  add(f, "filter_faults", k.filter_faults);
+  add(f, "gps_resets", k.gps_resets);
+  add(f, "velocity_resets", k.velocity_resets);
+  add(f, "compass_resets", k.compass_resets);
+  add(f, "time_resets", k.time_resets);
+  add(f, "gap_reinits", k.gap_reinits);
+  add(f, "fault_reinits", k.fault_reinits);
+  add(f, "initialisations", k.initialisations);
+  out.status.push_back(f);
+
+  // One status per input topic: rate, age, refusals. Its timeout is the library's for that sensor.
+  const double timeouts[kNumInputs] = {cfg.gps.timeout_s, cfg.gps.timeout_s, cfg.compass.timeout_s, cfg.imu.timeout_s,
+                                       cfg.gps.timeout_s};
+  for (std::size_t i = 0; i < kNumInputs; ++i) {
+    if (i == kNmea && !p_.use_nmea_sentence) continue;
+    auto& c = counters_[i];
+    DiagnosticStatus t;
+    t.name = std::string("usv_fusion: ") + kInputNames[i];
+    t.hardware_id = hw;
+    const double rate = static_cast<double>(c.received - c.received_at_last_report) / p_.diagnostics_period_s;
+    c.received_at_last_report = c.received;
+    const double since = c.received ? (now - c.last_receipt).toSec() : -1.0;
+    if (c.received == 0) {
+      t.level = DiagnosticStatus::OK;
+      t.message = "no messages yet";
+    } else if (since > timeouts[i]) {
+      t.level = DiagnosticStatus::WARN;
+      t.message = "timeout: no message for " + std::to_string(since) + " s";
+    } else if (c.refused_total() > 0) {
+      t.level = DiagnosticStatus::WARN;
+      t.message = "receiving; some messages refused";
+    } else {
+      t.level = DiagnosticStatus::OK;
+      t.message = "receiving";
+    }
+    add(t, "topic", nh_.resolveName(kInputNames[i]));
+    add(t, "rate_hz", rate);
+    add(t, "seconds_since_last", since);
+    add(t, "received", c.received);
+    add(t, "pushed", c.pushed);
+    add(t, "refused", c.refused_total());
+    for (std::size_t r = 1; r < kNumRefusals; ++r)
+      add(t, std::string("refused_") + refusal_name(static_cast<Refusal>(r)), c.refused[r]);
+    if (i == kNmea) {
+      const auto& d = decoder_.counters();
+      add(t, "sentences_accepted", d.accepted_total());
+      add(t, "sentences_rejected", d.rejected_total());
+      add(t, "sentences_without_sample", d.no_sample);
+    }
+    out.status.push_back(t);
+  }
+}
+
+}  // namespace usv_fusion_ros
