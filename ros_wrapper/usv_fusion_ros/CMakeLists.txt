@@ -60,7 +60,7 @@ if(CATKIN_ENABLE_TESTING)
   # `colcon test` runs it through ctest.
   add_executable(replay_test test/replay_test.cpp)
   target_include_directories(replay_test PRIVATE include ${catkin_INCLUDE_DIRS})
-  target_link_libraries(replay_test PRIVATE usv_fusion::usv_fusion ${catkin_LIBRARIES} GTest::gtest usv_fusion_ros_warnings)
+  target_link_libraries(replay_test PRIVATE usv_fusion::usv_fusion ${catkin_LIBRARIES} ${GeographicLib_LIBRARIES} GTest::gtest usv_fusion_ros_warnings)
   add_rostest(test/usv_fusion_node.test DEPENDENCIES replay_test usv_fusion_node)
   set(_rostest_ctest _ctest_${PROJECT_NAME}_rostest_test_usv_fusion_node.test)
   set_tests_properties(${_rostest_ctest} PROPERTIES TIMEOUT 900

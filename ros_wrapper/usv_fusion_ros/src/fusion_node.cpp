@@ -17,6 +17,7 @@ constexpr const char* kInputNames[FusionNode::kNumInputs] = {"fix", "vel", "head
 // Subscriber queues: a second of the fastest sensor, so that a busy moment drops nothing.
 constexpr std::uint32_t kImuQueue = 1000;
 constexpr std::uint32_t kQueue = 100;
+constexpr std::uint32_t kNmeaQueue = 1000;  // every sentence of a serial line, IMU included
 
 void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, const std::string& value) {
   diagnostic_msgs::KeyValue kv;
@@ -25,9 +26,9 @@ void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, const std
   s.values.push_back(kv);
 }
 void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, std::uint64_t v) { add(s, key, std::to_string(v)); }
-void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, double v) {
+void add(diagnostic_msgs::DiagnosticStatus& s, const std::string& key, double v, const char* format = "%.6g") {
   char b[48];
-  std::snprintf(b, sizeof b, "%.6g", v);
+  std::snprintf(b, sizeof b, format, v);
   add(s, key, std::string(b));
 }
 
@@ -42,6 +43,7 @@ FusionNode::Settings FusionNode::load(const ros::NodeHandle& pnh) {
 FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh),
       pnh_(pnh),
+      sensor_nh_(nh),
       settings_(load(pnh_)),
       engine_(settings_.engine),
       decoder_(usv_fusion::nmea::DecodeOptions{settings_.node.nmea_lenient_checksum}),
@@ -56,14 +58,16 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry/filtered", 50);
   fix_pub_ = nh_.advertise<sensor_msgs::NavSatFix>("fix/filtered", 50);
-  diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 10);
+  diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);  // as diagnostic_updater
 
   const auto hints = ros::TransportHints().tcpNoDelay();
-  fix_sub_ = nh_.subscribe("fix", kQueue, &FusionNode::on_fix, this, hints);
-  vel_sub_ = nh_.subscribe("vel", kQueue, &FusionNode::on_vel, this, hints);
-  heading_sub_ = nh_.subscribe("heading", kQueue, &FusionNode::on_heading, this, hints);
-  imu_sub_ = nh_.subscribe("imu/data", kImuQueue, &FusionNode::on_imu, this, hints);
-  if (p_.use_nmea_sentence) nmea_sub_ = nh_.subscribe("nmea_sentence", kQueue, &FusionNode::on_nmea, this, hints);
+  sensor_nh_.setCallbackQueue(&inline_queue_);
+  fix_sub_ = sensor_nh_.subscribe("fix", kQueue, &FusionNode::on_fix, this, hints);
+  vel_sub_ = sensor_nh_.subscribe("vel", kQueue, &FusionNode::on_vel, this, hints);
+  heading_sub_ = sensor_nh_.subscribe("heading", kQueue, &FusionNode::on_heading, this, hints);
+  imu_sub_ = sensor_nh_.subscribe("imu/data", kImuQueue, &FusionNode::on_imu, this, hints);
+  if (p_.use_nmea_sentence)
+    nmea_sub_ = sensor_nh_.subscribe("nmea_sentence", kNmeaQueue, &FusionNode::on_nmea, this, hints);
 
   diag_timer_ = nh_.createTimer(ros::Duration(p_.diagnostics_period_s), &FusionNode::on_diagnostics, this);
 
@@ -117,9 +121,15 @@ void FusionNode::on_heading(const geometry_msgs::QuaternionStampedConstPtr& m) {
   ++c.received;
   c.last_receipt = ros::Time::now();
   if (m->header.stamp.isZero()) return refuse(kHeading, Refusal::no_stamp);
+  // A heading sensor's frame (nmea_navsat_driver: "gps") often has no tf: it is then taken as
+  // aligned with the base frame (as navsat_transform does), counted and warned about.
   Eigen::Quaterniond mount;
-  if (!mounts_.rotation(m->header.frame_id, c.last_receipt, mount))
-    return refuse(kHeading, Refusal::no_transform, mounts_.error().c_str());
+  if (!mounts_.rotation(m->header.frame_id, c.last_receipt, mount)) {
+    mount.setIdentity();
+    ++c.assumed_aligned;
+    ROS_WARN_ONCE("usv_fusion_node: no transform %s <- %s for the heading; taking the heading sensor as aligned with %s (%s)",
+                  p_.frames.base.c_str(), m->header.frame_id.c_str(), p_.frames.base.c_str(), mounts_.error().c_str());
+  }
   usv_fusion::CompassHeading h;
   const Refusal r = to_heading(*m, time_base_.to_engine(m->header.stamp), p_.heading, yaw_of(mount), h);
   if (r != Refusal::none) return refuse(kHeading, r);
@@ -226,6 +236,7 @@ void FusionNode::publish_static_frames(const usv_fusion::NavState& s) {
 // ---- diagnostics ---------------------------------------------------------------------------
 
 void FusionNode::on_diagnostics(const ros::TimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
   diagnostic_msgs::DiagnosticArray a;
   const ros::Time now = ros::Time::now();
   a.header.stamp = now;
@@ -285,9 +296,10 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   add(f, "accel_bias_x_mps2", s.accel_bias_mps2.x());
   add(f, "accel_bias_y_mps2", s.accel_bias_mps2.y());
   add(f, "yaw_rate_bias_rps", s.yaw_rate_bias_rps);
-  add(f, "origin_lat_deg", s.origin_lat_deg);
-  add(f, "origin_lon_deg", s.origin_lon_deg);
+  add(f, "origin_lat_deg", s.origin_lat_deg, "%.10f");
+  add(f, "origin_lon_deg", s.origin_lon_deg, "%.10f");
   add(f, "published", published_);
+  add(f, "callbacks_not_run", inline_queue_.not_run());
   // The engine's counters: every sample it was given is in exactly one of the first group.
   add(f, "samples", k.samples());
   add(f, "imu_used", k.imu_used);
@@ -348,6 +360,7 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
     add(t, "received", c.received);
     add(t, "pushed", c.pushed);
     add(t, "refused", c.refused_total());
+    if (i == kHeading) add(t, "frame_assumed_aligned", c.assumed_aligned);
     for (std::size_t r = 1; r < kNumRefusals; ++r)
       add(t, std::string("refused_") + refusal_name(static_cast<Refusal>(r)), c.refused[r]);
     if (i == kNmea) {

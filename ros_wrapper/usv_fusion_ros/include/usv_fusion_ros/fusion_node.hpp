@@ -7,7 +7,8 @@
 // Output timing: the odometry is published from the callback of the sample whose stamp crosses
 // the next point of the ~frequency grid (so with a 1 kHz IMU it is 50 Hz, and it leaves the node
 // within the IMU callback that completes it). The stamp is the engine's time, i.e. the stamp of
-// the newest sample it includes; nothing is predicted ahead of the data.
+// the newest sample it includes; nothing is predicted ahead of the data. The sensor callbacks
+// run in roscpp's network thread as messages arrive (inline_callback_queue.hpp).
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/QuaternionStamped.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -22,6 +23,7 @@
 
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -29,6 +31,7 @@
 #include <usv_fusion/nmea/decoder.hpp>
 
 #include "usv_fusion_ros/conversions.hpp"
+#include "usv_fusion_ros/inline_callback_queue.hpp"
 #include "usv_fusion_ros/mount_lookup.hpp"
 #include "usv_fusion_ros/params.hpp"
 #include "usv_fusion_ros/time_base.hpp"
@@ -40,6 +43,7 @@ struct TopicCounters {
   std::uint64_t received = 0;
   std::uint64_t pushed = 0;  // samples handed to the engine (which counts each one itself)
   std::array<std::uint64_t, kNumRefusals> refused{};
+  std::uint64_t assumed_aligned = 0;  // heading: used without a tf for its frame (taken as the base frame)
   ros::Time last_receipt;    // ROS time of the last message
   std::uint64_t received_at_last_report = 0;
   std::uint64_t refused_total() const {
@@ -81,6 +85,9 @@ class FusionNode {
   static Settings load(const ros::NodeHandle& pnh);
 
   ros::NodeHandle nh_, pnh_;
+  std::mutex mutex_;                    // the sensor callbacks (network thread) vs the diagnostics timer
+  InlineCallbackQueue inline_queue_{mutex_};
+  ros::NodeHandle sensor_nh_;           // nh_ with inline_queue_: sensor callbacks run on receipt
   Settings settings_;
   const NodeParams& p_ = settings_.node;
   usv_fusion::FusionEngine engine_;
