@@ -33,7 +33,13 @@ target_link_libraries(usv_fusion_node PRIVATE usv_fusion_ros_node usv_fusion_ros
 # heading to a running node and reports latency, drops and the node's CPU.
 add_executable(realtime_probe tools/realtime_probe.cpp)
 target_include_directories(realtime_probe PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(realtime_probe PRIVATE usv_fusion::usv_fusion ${catkin_LIBRARIES} usv_fusion_ros_warnings)
+target_link_libraries(realtime_probe PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
+
+# The rostest's scenario over many seeds through the same conversions (no ROS transport): the
+# spread behind the rostest's bounds.
+add_executable(replay_seeds tools/replay_seeds.cpp)
+target_include_directories(replay_seeds PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(replay_seeds PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
 
 install(TARGETS usv_fusion_node realtime_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -60,7 +66,7 @@ if(CATKIN_ENABLE_TESTING)
   # `colcon test` runs it through ctest.
   add_executable(replay_test test/replay_test.cpp)
   target_include_directories(replay_test PRIVATE include ${catkin_INCLUDE_DIRS})
-  target_link_libraries(replay_test PRIVATE usv_fusion::usv_fusion ${catkin_LIBRARIES} ${GeographicLib_LIBRARIES} GTest::gtest usv_fusion_ros_warnings)
+  target_link_libraries(replay_test PRIVATE usv_fusion::sim ${catkin_LIBRARIES} ${GeographicLib_LIBRARIES} GTest::gtest usv_fusion_ros_warnings)
   add_rostest(test/usv_fusion_node.test DEPENDENCIES replay_test usv_fusion_node)
   set(_rostest_ctest _ctest_${PROJECT_NAME}_rostest_test_usv_fusion_node.test)
   set_tests_properties(${_rostest_ctest} PROPERTIES TIMEOUT 900

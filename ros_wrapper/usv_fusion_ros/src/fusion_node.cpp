@@ -14,6 +14,16 @@ namespace {
 
 constexpr const char* kInputNames[FusionNode::kNumInputs] = {"fix", "vel", "heading", "imu/data", "nmea_sentence"};
 
+// The engine's sample outcomes by name, in SampleOutcome order (engine/counters.hpp).
+constexpr const char* kOutcomeNames[] = {
+    "imu_used",          "imu_rejected",      "imu_implausible",      "gps_used",           "gps_no_fix",
+    "gps_not_measured",  "gps_low_quality",   "gps_redundant",        "gps_gated",          "gps_implausible",
+    "velocity_used",     "velocity_unusable", "velocity_not_measured", "velocity_redundant", "velocity_gated",
+    "velocity_implausible", "gst_received",   "compass_used",         "compass_redundant",  "compass_gated",
+    "waiting_for_init",  "out_of_order",      "time_suspect",         "non_finite",         "filter_faults"};
+static_assert(sizeof(kOutcomeNames) / sizeof(kOutcomeNames[0]) == usv_fusion::kNumSampleOutcomes,
+              "a name for every SampleOutcome");
+
 // Subscriber queues: a second of the fastest sensor, so that a busy moment drops nothing.
 constexpr std::uint32_t kImuQueue = 1000;
 constexpr std::uint32_t kQueue = 100;
@@ -49,6 +59,7 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       decoder_(usv_fusion::nmea::DecodeOptions{settings_.node.nmea_lenient_checksum}),
       tf_listener_(tf_buffer_),
       mounts_(tf_buffer_, settings_.node.frames.base) {
+  publish_config(pnh_, engine_.config());
   const auto& c = engine_.config();
   ROS_INFO("usv_fusion_node: odom frame '%s', base frame '%s', %.1f Hz, tf %s, heading convention %s, ENU origin %s",
            p_.frames.odom.c_str(), p_.frames.base.c_str(), p_.frequency, p_.publish_tf ? "on" : "off",
@@ -250,22 +261,28 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   const auto& k = engine_.counters();
   const std::string hw = ros::this_node::getName();
 
-  // The engine's flags at the current time (its timeouts run on), unless the clock is so far from
-  // the data that predicting there means nothing (then: the state at the last sample).
+  // The engine's flags at the current time: its timeouts run on while no sample arrives (past
+  // timing.max_horizon_s the state is flagged stale, not predicted).
   usv_fusion::NavState s = engine_.state();
   double age = 0.0;
   if (time_base_.set()) {
     const double t_now = (now - time_base_.to_ros(0.0)).toSec();
     age = t_now - engine_.time();
-    if (age > 0.0 && age <= cfg.timing.max_gap_s) s = engine_.state_at(t_now);
+    if (age > 0.0) s = engine_.state_at(t_now);
   }
 
   DiagnosticStatus f;
   f.name = "usv_fusion: filter";
   f.hardware_id = hw;
-  if (!s.valid()) {
+  if (!engine_.initialised()) {
     f.level = DiagnosticStatus::WARN;
-    f.message = engine_.initialised() ? "fault: no valid state" : "initialising: waiting for a fix and a heading";
+    f.message = "initialising: waiting for confirmed fixes and a heading";
+  } else if (s.flags & usv_fusion::kNavStale) {
+    f.level = DiagnosticStatus::ERROR;
+    f.message = "stale: no sample for " + std::to_string(age) + " s (beyond timing.max_horizon_s)";
+  } else if (!s.valid()) {
+    f.level = DiagnosticStatus::ERROR;
+    f.message = "no valid state";
   } else if (s.flags & usv_fusion::kNavFault) {
     f.level = DiagnosticStatus::ERROR;
     f.message = "filter fault since the last initialisation";
@@ -286,6 +303,7 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   add(f, "imu_ok", std::string((s.flags & usv_fusion::kNavImuOk) ? "true" : "false"));
   add(f, "dead_reckoning", std::string(s.dead_reckoning() ? "true" : "false"));
   add(f, "fault", std::string((s.flags & usv_fusion::kNavFault) ? "true" : "false"));
+  add(f, "stale", std::string((s.flags & usv_fusion::kNavStale) ? "true" : "false"));
   add(f, "flags", static_cast<std::uint64_t>(s.flags));
   add(f, "seconds_since_last_sample", age);
   add(f, "std_east_m", s.std_east_m);
@@ -302,27 +320,13 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   add(f, "callbacks_not_run", inline_queue_.not_run());
   // The engine's counters: every sample it was given is in exactly one of the first group.
   add(f, "samples", k.samples());
-  add(f, "imu_used", k.imu_used);
-  add(f, "imu_rejected", k.imu_rejected);
-  add(f, "gps_used", k.gps_used);
-  add(f, "gps_no_fix", k.gps_no_fix);
-  add(f, "gps_low_quality", k.gps_low_quality);
-  add(f, "gps_redundant", k.gps_redundant);
-  add(f, "gps_gated", k.gps_gated);
-  add(f, "velocity_used", k.velocity_used);
-  add(f, "velocity_unusable", k.velocity_unusable);
-  add(f, "velocity_redundant", k.velocity_redundant);
-  add(f, "velocity_gated", k.velocity_gated);
-  add(f, "gst_received", k.gst_received);
-  add(f, "compass_used", k.compass_used);
-  add(f, "compass_gated", k.compass_gated);
-  add(f, "waiting_for_init", k.waiting_for_init);
-  add(f, "out_of_order", k.out_of_order);
-  add(f, "non_finite", k.non_finite);
-  add(f, "filter_faults", k.filter_faults);
+  for (std::size_t i = 0; i < usv_fusion::kNumSampleOutcomes; ++i)
+    add(f, kOutcomeNames[i], k[static_cast<usv_fusion::SampleOutcome>(i)]);
   add(f, "gps_resets", k.gps_resets);
   add(f, "velocity_resets", k.velocity_resets);
   add(f, "compass_resets", k.compass_resets);
+  add(f, "resets_refused", k.resets_refused);
+  add(f, "time_jumps", k.time_jumps);
   add(f, "time_resets", k.time_resets);
   add(f, "gap_reinits", k.gap_reinits);
   add(f, "fault_reinits", k.fault_reinits);

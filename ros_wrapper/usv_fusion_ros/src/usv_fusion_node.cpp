@@ -2,6 +2,7 @@
 #include <ros/ros.h>
 
 #include <exception>
+#include <iostream>
 
 #include "usv_fusion_ros/fusion_node.hpp"
 
@@ -11,6 +12,8 @@ int main(int argc, char** argv) {
     usv_fusion_ros::FusionNode node{ros::NodeHandle(), ros::NodeHandle("~")};
     ros::spin();
   } catch (const std::exception& e) {
+    // Also on stderr: rosconsole may not flush before the process ends.
+    std::cerr << "usv_fusion_node: " << e.what() << std::endl;
     ROS_FATAL("usv_fusion_node: %s", e.what());
     return 1;
   }

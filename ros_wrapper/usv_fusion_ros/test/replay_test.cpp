@@ -7,7 +7,7 @@
 //                                                         -> accuracy, NEES, frames, tf, NO_FIX
 //   b: as a, but the IMU in a rotated, upside-down imu_link (static tf), nmea_navsat_driver's
 //      compass heading, datum by the ~datum section          -> the same answer as a
-//   c: as a, but no datum, default 50 Hz                  -> origin at the first good fix, rate
+//   c: as a, but no datum, default 50 Hz                  -> origin at the first confirmed fix, rate
 //   d: the raw sentences only (~use_nmea_sentence)         -> accuracy through the library's parser
 // Pacing (lockstep): every message has its own stamp; after each one the test waits until a and b
 // have published the odometry that includes it, and c every 20 ms of sim time (d, whose stamps
@@ -41,6 +41,7 @@
 #include <thread>
 #include <vector>
 
+#include <usv_fusion/engine/config.hpp>
 #include <usv_fusion/geodesy.hpp>
 
 #include "replay_scenario.hpp"
@@ -103,8 +104,7 @@ double value(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key)
 /// What the test sent, per topic.
 struct Sent {
   std::uint64_t imu = 0, fix = 0, good_fix = 0, no_fix = 0, vel = 0, heading = 0, sentences = 0;
-  double first_good_lat = 0, first_good_lon = 0;
-  bool have_first_good = false;
+  std::vector<std::pair<double, double>> good_fixes;  // lat, lon of every fix with a position, in order
   double end_t = 0;
   double wall_s = 0;
   std::uint64_t lockstep_timeouts = 0;
@@ -280,13 +280,11 @@ class Replay {
         m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_APPROXIMATED;
         fix_pub_.publish(m);
         ++sent_.fix;
-        if (f->has_position()) ++sent_.good_fix;
-        lockstep({"a", "b"}, r.t);
-        if (!sent_.have_first_good && f->has_position()) {
-          sent_.have_first_good = true;
-          sent_.first_good_lat = f->lat_deg;
-          sent_.first_good_lon = f->lon_deg;
+        if (f->has_position()) {
+          ++sent_.good_fix;
+          sent_.good_fixes.emplace_back(f->lat_deg, f->lon_deg);
         }
+        lockstep({"a", "b"}, r.t);
       } else if (const auto* v = std::get_if<uf::GpsVelocity>(&sample)) {
         geometry_msgs::TwistStamped m;  // nmea_navsat_driver: linear.x East, linear.y North
         m.header.stamp = stamp_of(r.t + kVelDelayS);
@@ -520,6 +518,8 @@ TEST(Replay, RanFasterThanRealTimeWithoutStalling) {
   EXPECT_EQ(s.lockstep_timeouts, 0u) << "a node stopped publishing during the replay";
 }
 
+// Bounds: over seeds 0..19 (`replay_seeds 20`) position RMSE 0.50..0.87 m against 3.4..3.8 m raw,
+// heading 0.13..0.19 deg, body velocity 0.036..0.048 m/s.
 TEST(Replay, OdometryIsAccurate) {
   const double raw = raw_gps_rmse(g_replay->sim());
   std::printf("  raw GPS RMSE %.3f m\n", raw);
@@ -536,9 +536,9 @@ TEST(Replay, OdometryIsAccurate) {
 }
 
 TEST(Replay, CovariancesAgreeWithTheErrors) {
-  // Mean NEES over the run; a consistent filter gives the dimension. Over 20 seeds offline this
-  // run gives 1.1..2.4 for the pose (the library is somewhat conservative) and 0.5..0.8 for the
-  // twist; a covariance 4x too small or too large fails.
+  // Mean NEES over the run; a consistent filter gives the dimension. Over seeds 0..19 this run
+  // gives 1.07..2.66 for the pose (the library is somewhat conservative) and 0.50..0.92 for the
+  // twist (`replay_seeds 20`); a covariance 4x too small or too large fails.
   const Errors e = score(g_replay->out("a"), g_replay->sim());
   EXPECT_GT(e.nees_pose, 0.6);
   EXPECT_LT(e.nees_pose, 6.0);
@@ -598,10 +598,12 @@ TEST(Replay, NoFixIsIgnoredAndCounted) {
   const auto& filter = status(a, "usv_fusion: filter");
   EXPECT_EQ(value(filter, "gps_no_fix"), static_cast<double>(s.no_fix));
   // Had one been used as a fix it would have been gated (1 km off): none was, and every good fix
-  // but the one that initialised the filter was used (deterministic: the seed is fixed).
+  // but those that confirmed the initialisation was used (deterministic: the seed is fixed).
+  const int confirm = uf::EngineConfig{}.init.confirm_fixes;
   EXPECT_EQ(value(filter, "gps_gated"), 0.0);
+  EXPECT_EQ(value(filter, "gps_implausible"), 0.0);
   EXPECT_EQ(value(filter, "gps_resets"), 0.0);
-  EXPECT_EQ(value(filter, "gps_used"), static_cast<double>(s.good_fix - 1));
+  EXPECT_EQ(value(filter, "gps_used"), static_cast<double>(s.good_fix - static_cast<std::uint64_t>(confirm)));
   // The NO_FIX before the first fix did not become the origin: a's origin is its datum (and c's
   // the first good fix, OriginIsTheFirstGoodFixWithoutADatum).
   EXPECT_NEAR(value(filter, "origin_lat_deg"), g_replay->datum_lat(), 1e-9);
@@ -646,13 +648,16 @@ TEST(Replay, ImuInAnotherFrameGivesTheSameAnswer) {
   EXPECT_EQ(value(imu, "pushed"), static_cast<double>(g_replay->sent().imu));
 }
 
-TEST(Replay, OriginIsTheFirstGoodFixWithoutADatum) {
+TEST(Replay, OriginIsTheFirstConfirmedFixWithoutADatum) {
+  // The library's rule: the origin is the fix that completes init.confirm_fixes consistent fixes
+  // (the NO_FIX at (0, 0) before them is not one).
   const Sent& s = g_replay->sent();
-  ASSERT_TRUE(s.have_first_good);
+  const auto confirm = static_cast<std::size_t>(uf::EngineConfig{}.init.confirm_fixes);
+  ASSERT_GE(s.good_fixes.size(), confirm);
   const auto& c = g_replay->out("c");
   const auto& filter = status(c, "usv_fusion: filter");
-  EXPECT_NEAR(value(filter, "origin_lat_deg"), s.first_good_lat, 1e-9);
-  EXPECT_NEAR(value(filter, "origin_lon_deg"), s.first_good_lon, 1e-9);
+  EXPECT_NEAR(value(filter, "origin_lat_deg"), s.good_fixes[confirm - 1].first, 1e-9);
+  EXPECT_NEAR(value(filter, "origin_lon_deg"), s.good_fixes[confirm - 1].second, 1e-9);
   // Different origins, one position: c's fused NavSatFix is a's.
   const auto& a = g_replay->out("a");
   std::map<std::uint64_t, const sensor_msgs::NavSatFix*> by_stamp;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <type_traits>
 
 #include <usv_fusion/engine.hpp>
 
@@ -285,33 +287,112 @@ TEST(TimeBase, StampsSurviveTheRoundTripExactly) {
   EXPECT_EQ(tb.to_ros(tb.to_engine(earlier)), earlier);
 }
 
-TEST(Params, ParameterServerValuesGoThroughTheLibraryLoader) {
-  XmlRpc::XmlRpcValue gps;
-  gps["std_m_at_hdop1"] = 1.5;
-  gps["min_sats"] = 6;
-  gps["use_velocity"] = false;
-  XmlRpc::XmlRpcValue compass;
-  compass["std_deg"] = 2;  // an int where the library wants a double
-  YAML::Node root(YAML::NodeType::Map);
-  root["gps"] = to_yaml(gps);
-  root["compass"] = to_yaml(compass);
-  const uf::EngineConfig c = uf::config_from_yaml(root);
-  EXPECT_DOUBLE_EQ(c.gps.std_m_at_hdop1, 1.5);
-  EXPECT_EQ(c.gps.min_sats, 6);
-  EXPECT_FALSE(c.gps.use_velocity);
-  EXPECT_DOUBLE_EQ(c.compass.std_deg, 2.0);
-  EXPECT_DOUBLE_EQ(c.gps.timeout_s, uf::EngineConfig{}.gps.timeout_s);  // untouched: the library's default
+namespace {
+XmlRpc::XmlRpcValue section(std::initializer_list<std::pair<const char*, XmlRpc::XmlRpcValue>> kv) {
+  XmlRpc::XmlRpcValue v;
+  v.begin();  // make it a struct even when empty
+  for (auto& p : kv) v[p.first] = p.second;
+  return v;
+}
+std::string load_error(XmlRpc::XmlRpcValue all) {
+  uf::EngineConfig e;
+  NodeParams n;
+  try {
+    load_params(all, e, n);
+  } catch (const uf::ConfigError& err) {
+    return err.what();
+  }
+  return "";
+}
+}  // namespace
 
-  XmlRpc::XmlRpcValue bad;
-  bad["std_deg"] = std::string("two");
-  YAML::Node r2(YAML::NodeType::Map);
-  r2["compass"] = to_yaml(bad);
-  EXPECT_THROW(uf::config_from_yaml(r2), uf::ConfigError);
-  XmlRpc::XmlRpcValue typo;
-  typo["std_m_at_hdop"] = 1.0;
-  YAML::Node r3(YAML::NodeType::Map);
-  r3["gps"] = to_yaml(typo);
-  EXPECT_THROW(uf::config_from_yaml(r3), uf::ConfigError);
+TEST(Params, NoParametersAreTheLibrarysDefaults) {
+  uf::EngineConfig e;
+  NodeParams n;
+  load_params(XmlRpc::XmlRpcValue(), e, n);
+  uf::EngineConfig d;
+  uf::visit_config(e, [&](const uf::KeyInfo& k, const auto& v) {
+    bool same = false;
+    uf::visit_config(d, [&](const uf::KeyInfo& k2, const auto& v2) {
+      if (std::string(k.section) == k2.section && std::string(k.key) == k2.key) same = static_cast<double>(v) == static_cast<double>(v2);
+    });
+    EXPECT_TRUE(same) << k.name();
+  });
+  EXPECT_EQ(n.frames.odom, "odom");
+  EXPECT_EQ(n.frames.base, "base_link");
+  EXPECT_DOUBLE_EQ(n.frequency, 50.0);
+  EXPECT_TRUE(n.publish_tf);
+  EXPECT_EQ(n.heading, HeadingConvention::enu);
+}
+
+TEST(Params, EverySchemaKeyIsAParameter) {
+  // Every key, set to a value other than its default (inside its range), comes back.
+  uf::EngineConfig want;
+  XmlRpc::XmlRpcValue all;
+  uf::visit_config(want, [&](const uf::KeyInfo& k, auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      v = !v;
+      all[k.section][k.key] = v;
+    } else if constexpr (std::is_same_v<T, int>) {
+      v = static_cast<int>(k.range.hi) > v ? v + 1 : v - 1;
+      all[k.section][k.key] = v;
+    } else {
+      const double nv = k.range.contains(v * 1.01) ? v * 1.01 : (k.range.contains(v + 0.01) ? v + 0.01 : v - 0.01);
+      v = nv;
+      all[k.section][k.key] = v;
+    }
+  });
+  want.timing.jump_s = std::min(want.timing.jump_s, want.timing.max_gap_s);  // keep the cross-key rules
+  all["timing"]["jump_s"] = want.timing.jump_s;
+  uf::EngineConfig got;
+  NodeParams n;
+  ASSERT_NO_THROW(load_params(all, got, n));
+  std::map<std::string, double> w;
+  uf::visit_config(want, [&](const uf::KeyInfo& k, const auto& v) { w[k.name()] = static_cast<double>(v); });
+  uf::visit_config(got, [&](const uf::KeyInfo& k, const auto& v) { EXPECT_EQ(static_cast<double>(v), w[k.name()]) << k.name(); });
+}
+
+TEST(Params, TypesRangesAndNamesAreChecked) {
+  EXPECT_EQ(load_error(section({{"gps", section({{"std_m_at_hdop1", 1.5}, {"min_sats", 6}})}})), "");
+  EXPECT_EQ(load_error(section({{"compass", section({{"std_deg", 2}})}})), "") << "an integer where a number is wanted";
+  EXPECT_NE(load_error(section({{"compass", section({{"std_deg", std::string("two")}})}})).find("~compass/std_deg"), std::string::npos);
+  EXPECT_NE(load_error(section({{"compass", section({{"std_deg", std::string("2x")}})}})).find("~compass/std_deg"), std::string::npos);
+  EXPECT_NE(load_error(section({{"gps", section({{"min_sats", 4.5}})}})).find("integer"), std::string::npos);
+  EXPECT_NE(load_error(section({{"gps", section({{"use_velocity", 1}})}})).find("true or false"), std::string::npos);
+  EXPECT_NE(load_error(section({{"gps", section({{"std_m_at_hdop", 1.0}})}})).find("~gps/std_m_at_hdop"), std::string::npos);
+  EXPECT_NE(load_error(section({{"gpss", section({{"std_m_at_hdop1", 1.0}})}})).find("~gpss"), std::string::npos);
+  EXPECT_NE(load_error(section({{"publis_tf", false}})).find("~publis_tf"), std::string::npos);
+  EXPECT_NE(load_error(section({{"gps", section({{"max_hdop", -1.0}})}})).find("gps.max_hdop"), std::string::npos);
+  EXPECT_NE(load_error(section({{"frequency", 0.0}})).find("~frequency"), std::string::npos);
+  EXPECT_NE(load_error(section({{"heading_convention", std::string("ned")}})).find("heading_convention"), std::string::npos);
+  EXPECT_NE(load_error(section({{"datum_latitude", 50.0}})).find("datum_longitude"), std::string::npos);
+  EXPECT_NE(load_error(section({{"odom_frame", std::string("base_link")}})).find("odom_frame"), std::string::npos);
+}
+
+TEST(Params, NumbersThatRosparamReadsAsStringsAreNumbers) {
+  // config/usv_fusion.yaml writes 1e-3; PyYAML (YAML 1.1) loads that as the string "1e-3".
+  uf::EngineConfig e;
+  NodeParams n;
+  load_params(section({{"imu", section({{"yaw_rate_psd_without_imu", std::string("1e-3")}, {"accel_bias_psd", std::string("2E-7")}})}}), e, n);
+  EXPECT_DOUBLE_EQ(e.imu.yaw_rate_psd_without_imu, 1e-3);
+  EXPECT_DOUBLE_EQ(e.imu.accel_bias_psd, 2e-7);
+  EXPECT_NE(load_error(section({{"gps", section({{"min_sats", std::string("4")}})}})).find("integer"), std::string::npos)
+      << "only number keys take numeric strings";
+}
+
+TEST(Params, DatumLatitudeLongitudeSetTheOrigin) {
+  uf::EngineConfig e;
+  NodeParams n;
+  load_params(section({{"datum_latitude", 50.77}, {"datum_longitude", -1.29}, {"datum", section({{"alt_m", 3.0}})},
+                       {"odom_frame", std::string("/odom_b")}, {"heading_convention", std::string("compass")}}),
+              e, n);
+  EXPECT_TRUE(e.datum.use_configured);
+  EXPECT_DOUBLE_EQ(e.datum.lat_deg, 50.77);
+  EXPECT_DOUBLE_EQ(e.datum.lon_deg, -1.29);
+  EXPECT_DOUBLE_EQ(e.datum.alt_m, 3.0);
+  EXPECT_EQ(n.frames.odom, "odom_b");  // tf2 frame ids have no leading slash
+  EXPECT_EQ(n.heading, HeadingConvention::compass);
 }
 
 TEST(Engine, NoFixNavSatFixIsCountedAndNeverUsed) {
@@ -322,4 +403,32 @@ TEST(Engine, NoFixNavSatFixIsCountedAndNeverUsed) {
   EXPECT_EQ(e.counters().gps_no_fix, 1u);
   EXPECT_EQ(e.counters().samples(), 1u);
   EXPECT_FALSE(e.initialised());
+}
+
+TEST(Engine, NavSatFixCovarianceSetsTheFixNoise) {
+  // Two engines, the same fixes and headings, the NavSatFix covariance 0.25 m^2 in one and
+  // 25 m^2 in the other: the library uses the receiver's own figure (GpsFix::std_en_m).
+  auto run = [](double var) {
+    uf::FusionEngine e;
+    for (int i = 0; i < 20; ++i) {
+      const double t = 0.1 * i;
+      geometry_msgs::QuaternionStamped h;
+      h.quaternion = yaw_quaternion(0.3);
+      uf::CompassHeading ch;
+      to_heading(h, t, HeadingConvention::enu, 0.0, ch);
+      e.push(ch);
+      auto m = navsatfix(sensor_msgs::NavSatStatus::STATUS_FIX, 50.8, -1.3);
+      m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN;
+      m.position_covariance[0] = m.position_covariance[4] = var;
+      uf::GpsFix f;
+      to_fix(m, t + 0.05, f);
+      e.push(f);
+    }
+    EXPECT_TRUE(e.initialised());
+    return e.state().std_east_m;
+  };
+  const double tight = run(0.25), loose = run(25.0);
+  std::printf("  fused std after 20 fixes: %.3f m (NavSatFix std 0.5 m), %.3f m (5 m)\n", tight, loose);
+  EXPECT_LT(tight, 0.5);
+  EXPECT_GT(loose, 3.0 * tight);
 }

@@ -1,29 +1,33 @@
 #pragma once
 // The node's parameters. Two kinds, both in the node's private namespace:
-//   - the library's configuration, key for key: ~<section>/<key> is the YAML file's
-//     <section>: <key>: (config/usv_fusion.yaml), e.g. ~gps/std_m_at_hdop1. They are read by the
-//     library's own loader (config_from_yaml), so the keys, defaults, types and the "unknown key
-//     is an error" rule are the library's;
-//   - the front end's own settings (frames, rates, conventions): NodeParams below, top-level
-//     scalars such as ~publish_tf.
-// A parameter that is neither is an error naming it.
+//   - the library's configuration, key for key through its schema (engine/config_schema.hpp):
+//     ~<section>/<key> is the YAML file's <section>: <key>:, e.g. ~gps/std_m_at_hdop1, with the
+//     schema's type, default and range. `rosparam load config/usv_fusion.yaml ~` therefore
+//     configures the node exactly as the file configures the daemon and fuse_log;
+//   - the front end's own settings (frames, rate, conventions): NodeParams, top-level scalars such
+//     as ~publish_tf.
+// A parameter that is neither, a value of the wrong type or outside its range is an error naming it.
 #include <ros/node_handle.h>
 #include <ros/param.h>
 #include <xmlrpcpp/XmlRpcValue.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <set>
-#include <stdexcept>
 #include <string>
+#include <type_traits>
 
-#include <usv_fusion/config.hpp>
-#include <usv_fusion/config_yaml.hpp>
+#include <usv_fusion/engine/config.hpp>
+#include <usv_fusion/engine/config_schema.hpp>
+#include <usv_fusion/engine/config_validation.hpp>
+#include <usv_fusion/engine/config_yaml.hpp>
 
 #include "usv_fusion_ros/conversions.hpp"
 
 namespace usv_fusion_ros {
+
+using usv_fusion::ConfigError;
 
 struct NodeParams {
   Frames frames;                        // ~odom_frame (odom), ~base_frame (base_link)
@@ -33,7 +37,7 @@ struct NodeParams {
   bool publish_map_tf = false;          // ~publish_map_tf: map -> odom, identity (the pose is already geo-referenced)
   bool publish_utm_tf = false;          // ~publish_utm_tf: utm -> map at the ENU origin (REP-105)
   double frequency = 50.0;              // ~frequency [Hz]: odometry, tf and fix/filtered
-  double diagnostics_period_s = 1.0;    // ~diagnostics_period
+  double diagnostics_period_s = 1.0;    // ~diagnostics_period [s]
   HeadingConvention heading = HeadingConvention::enu;  // ~heading_convention: "enu" or "compass"
   bool use_nmea_sentence = false;       // ~use_nmea_sentence: subscribe to nmea_sentence (std_msgs/String)
   bool nmea_lenient_checksum = false;   // ~nmea_lenient_checksum: accept sentences without '*hh'
@@ -53,106 +57,141 @@ inline std::string strip_slash(std::string frame) {
   return frame;
 }
 
-/// XmlRpc (what the parameter server holds) -> YAML (what the library's loader reads). Scalars keep
-/// their type: an int where the library wants a double is fine, a string or bool is a type error.
-inline YAML::Node to_yaml(XmlRpc::XmlRpcValue& v) {
-  switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeBoolean: return YAML::Node(static_cast<bool>(v));
-    case XmlRpc::XmlRpcValue::TypeInt: return YAML::Node(static_cast<int>(v));
-    case XmlRpc::XmlRpcValue::TypeDouble: return YAML::Node(static_cast<double>(v));
-    case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(v));
-    case XmlRpc::XmlRpcValue::TypeArray: {
-      YAML::Node n(YAML::NodeType::Sequence);
-      for (int i = 0; i < v.size(); ++i) n.push_back(to_yaml(v[i]));
-      return n;
-    }
-    case XmlRpc::XmlRpcValue::TypeStruct: {
-      YAML::Node n(YAML::NodeType::Map);
-      for (auto& kv : v) n[kv.first] = to_yaml(kv.second);
-      return n;
-    }
-    default: return YAML::Node();
+namespace detail {
+
+inline bool is_number(const XmlRpc::XmlRpcValue& v) {
+  return v.getType() == XmlRpc::XmlRpcValue::TypeDouble || v.getType() == XmlRpc::XmlRpcValue::TypeInt;
+}
+inline double number(XmlRpc::XmlRpcValue& v) {
+  return v.getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(v)) : static_cast<double>(v);
+}
+
+/// rosparam reads YAML 1.1, in which "1e-3" (no dot) is a string, not a float; yaml-cpp, which the
+/// daemon and fuse_log use, reads it as the number. The same file must configure all three, so a
+/// string that is entirely one finite number is taken as that number.
+inline bool number_in_string(XmlRpc::XmlRpcValue& v, double& out) {
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeString) return false;
+  const std::string& s = static_cast<std::string&>(v);
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const double d = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(d)) return false;
+  out = d;
+  return true;
+}
+
+/// One parameter into `out`, keeping `out` when absent; a wrong type throws, naming "~name".
+template <class T> void read(XmlRpc::XmlRpcValue& v, const std::string& name, T& out) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean) throw ConfigError("parameter '~" + name + "' must be true or false");
+    out = static_cast<bool>(v);
+  } else if constexpr (std::is_same_v<T, int>) {
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt) throw ConfigError("parameter '~" + name + "' must be an integer");
+    out = static_cast<int>(v);
+  } else if constexpr (std::is_same_v<T, double>) {
+    if (number_in_string(v, out)) return;
+    if (!is_number(v)) throw ConfigError("parameter '~" + name + "' must be a number");
+    out = number(v);
+  } else {
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeString) throw ConfigError("parameter '~" + name + "' must be a string");
+    out = static_cast<std::string>(v);
   }
 }
 
-inline double as_number(XmlRpc::XmlRpcValue& v, const std::string& name) {
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
-  throw usv_fusion::ConfigError("parameter '~" + name + "' must be a number");
+inline bool schema_has(const std::string& section, const std::string& key) {
+  bool known = false;
+  usv_fusion::EngineConfig c;
+  usv_fusion::visit_config(c, [&](const usv_fusion::KeyInfo& k, const auto&) {
+    known = known || (section == k.section && (key.empty() || key == k.key));
+  });
+  return known;
 }
 
-/// Every parameter of the node's private namespace, split into the library's configuration and
-/// the node's own settings. Throws usv_fusion::ConfigError naming the first bad parameter.
-inline void load_params(const ros::NodeHandle& pnh, usv_fusion::EngineConfig& engine, NodeParams& node) {
-  XmlRpc::XmlRpcValue all;
-  YAML::Node sections(YAML::NodeType::Map);
-  std::optional<double> datum_lat, datum_lon;
-  if (ros::param::get(pnh.getNamespace(), all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
+}  // namespace detail
+
+/// The node's private namespace (as the parameter server holds it) -> the library's configuration
+/// and the node's settings. Throws ConfigError naming the first bad parameter.
+inline void load_params(XmlRpc::XmlRpcValue all, usv_fusion::EngineConfig& engine, NodeParams& node) {
+  engine = usv_fusion::EngineConfig{};
+  node = NodeParams{};
+  if (all.getType() != XmlRpc::XmlRpcValue::TypeStruct) all = XmlRpc::XmlRpcValue();  // no parameters at all
+  // Names first: a typo is an error, not a silent default.
+  if (all.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
     for (auto& kv : all) {
       if (kv.second.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
-        sections[kv.first] = to_yaml(kv.second);  // a library section; the loader checks its name
+        if (!detail::schema_has(kv.first, ""))
+          throw ConfigError("unknown parameter '~" + kv.first + "' (not a section of the library's configuration)");
+        for (auto& k : kv.second)
+          if (!detail::schema_has(kv.first, k.first)) throw ConfigError("unknown parameter '~" + kv.first + "/" + k.first + "'");
       } else if (!node_param_names().count(kv.first)) {
-        throw usv_fusion::ConfigError("unknown parameter '~" + kv.first + "'");
-      } else if (kv.first == "datum_latitude") {
-        datum_lat = as_number(kv.second, kv.first);
-      } else if (kv.first == "datum_longitude") {
-        datum_lon = as_number(kv.second, kv.first);
+        throw ConfigError("unknown parameter '~" + kv.first + "'");
       }
     }
   }
-  // ~datum_latitude/~datum_longitude, when set, override the datum section (its alt_m stays): the
-  // ENU origin is then there instead of at the first good fix.
-  if (datum_lat.has_value() != datum_lon.has_value())
-    throw usv_fusion::ConfigError("set both ~datum_latitude and ~datum_longitude, or neither");
-  if (datum_lat) {
-    YAML::Node d = static_cast<const YAML::Node&>(sections)["datum"] ? sections["datum"] : YAML::Node(YAML::NodeType::Map);
-    d["use_configured"] = true;
-    d["lat_deg"] = *datum_lat;
-    d["lon_deg"] = *datum_lon;
-    sections["datum"] = d;
-  }
-  engine = usv_fusion::config_from_yaml(sections);
+  auto has = [&](const std::string& k) { return all.getType() == XmlRpc::XmlRpcValue::TypeStruct && all.hasMember(k); };
 
-  auto get_string = [&](const char* key, std::string& out) {
-    if (!pnh.hasParam(key)) return;
-    if (!pnh.getParam(key, out)) throw usv_fusion::ConfigError(std::string("parameter '~") + key + "' must be a string");
+  // The library's keys, through its schema.
+  usv_fusion::visit_config(engine, [&](const usv_fusion::KeyInfo& k, auto& value) {
+    if (!has(k.section) || !all[k.section].hasMember(k.key)) return;
+    detail::read(all[k.section][k.key], std::string(k.section) + "/" + k.key, value);
+  });
+  // ~datum_latitude/~datum_longitude, when set, override the datum section (its alt_m stays): the
+  // ENU origin is then there instead of at the first confirmed fix.
+  if (has("datum_latitude") != has("datum_longitude"))
+    throw ConfigError("set both ~datum_latitude and ~datum_longitude, or neither");
+  if (has("datum_latitude")) {
+    engine.datum.use_configured = true;
+    detail::read(all["datum_latitude"], "datum_latitude", engine.datum.lat_deg);
+    detail::read(all["datum_longitude"], "datum_longitude", engine.datum.lon_deg);
+  }
+  if (const std::string err = usv_fusion::validate(engine); !err.empty())
+    throw ConfigError("parameter " + err + " (as ~section/key)");
+
+  // The node's own settings.
+  auto get = [&](const char* key, auto& out) {
+    if (has(key)) detail::read(all[key], key, out);
   };
-  auto get_bool = [&](const char* key, bool& out) {
-    if (!pnh.hasParam(key)) return;
-    if (!pnh.getParam(key, out)) throw usv_fusion::ConfigError(std::string("parameter '~") + key + "' must be true or false");
-  };
-  auto get_double = [&](const char* key, double& out) {
-    if (!pnh.hasParam(key)) return;
-    XmlRpc::XmlRpcValue v;
-    pnh.getParam(key, v);
-    out = as_number(v, key);
-  };
-  get_string("odom_frame", node.frames.odom);
-  get_string("base_frame", node.frames.base);
-  get_string("map_frame", node.map_frame);
-  get_string("utm_frame", node.utm_frame);
+  get("odom_frame", node.frames.odom);
+  get("base_frame", node.frames.base);
+  get("map_frame", node.map_frame);
+  get("utm_frame", node.utm_frame);
   node.frames.odom = strip_slash(node.frames.odom);
   node.frames.base = strip_slash(node.frames.base);
   node.map_frame = strip_slash(node.map_frame);
   node.utm_frame = strip_slash(node.utm_frame);
   if (node.frames.odom.empty() || node.frames.base.empty() || node.frames.odom == node.frames.base)
-    throw usv_fusion::ConfigError("~odom_frame and ~base_frame must be two different, non-empty frame names");
-  get_bool("publish_tf", node.publish_tf);
-  get_bool("publish_map_tf", node.publish_map_tf);
-  get_bool("publish_utm_tf", node.publish_utm_tf);
-  get_bool("use_nmea_sentence", node.use_nmea_sentence);
-  get_bool("nmea_lenient_checksum", node.nmea_lenient_checksum);
-  get_double("frequency", node.frequency);
+    throw ConfigError("~odom_frame and ~base_frame must be two different, non-empty frame names");
+  get("publish_tf", node.publish_tf);
+  get("publish_map_tf", node.publish_map_tf);
+  get("publish_utm_tf", node.publish_utm_tf);
+  get("use_nmea_sentence", node.use_nmea_sentence);
+  get("nmea_lenient_checksum", node.nmea_lenient_checksum);
+  get("frequency", node.frequency);
   if (!(std::isfinite(node.frequency) && node.frequency > 0.0 && node.frequency <= 1000.0))
-    throw usv_fusion::ConfigError("~frequency must be in (0, 1000] Hz");
-  get_double("diagnostics_period", node.diagnostics_period_s);
+    throw ConfigError("~frequency must be in (0, 1000] Hz");
+  get("diagnostics_period", node.diagnostics_period_s);
   if (!(std::isfinite(node.diagnostics_period_s) && node.diagnostics_period_s > 0.0))
-    throw usv_fusion::ConfigError("~diagnostics_period must be positive");
+    throw ConfigError("~diagnostics_period must be positive");
   std::string conv = "enu";
-  get_string("heading_convention", conv);
+  get("heading_convention", conv);
   if (conv == "enu") node.heading = HeadingConvention::enu;
   else if (conv == "compass") node.heading = HeadingConvention::compass;
-  else throw usv_fusion::ConfigError("~heading_convention must be 'enu' (REP-103) or 'compass' (nmea_navsat_driver), not '" + conv + "'");
+  else throw ConfigError("~heading_convention must be 'enu' (REP-103) or 'compass' (nmea_navsat_driver), not '" + conv + "'");
+}
+
+/// Reads the private namespace from the parameter server.
+inline void load_params(const ros::NodeHandle& pnh, usv_fusion::EngineConfig& engine, NodeParams& node) {
+  XmlRpc::XmlRpcValue all;
+  ros::param::get(pnh.getNamespace(), all);
+  load_params(all, engine, node);
+}
+
+/// Writes every key of the configuration in force back as ~section/key, so that `rosparam get ~`
+/// shows the values the node runs with, defaults included.
+inline void publish_config(const ros::NodeHandle& pnh, const usv_fusion::EngineConfig& engine) {
+  usv_fusion::visit_config(engine, [&](const usv_fusion::KeyInfo& k, const auto& value) {
+    pnh.setParam(std::string(k.section) + "/" + k.key, value);
+  });
 }
 
 }  // namespace usv_fusion_ros
