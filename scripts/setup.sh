@@ -12,6 +12,11 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev libcli11-dev
   python3 python3-numpy python3-matplotlib
   colcon python3-colcon-cmake python3-colcon-bash python3-colcon-test-result python3-colcon-ros python3-colcon-output
+  # ROS 1 (ros_wrapper/usv_fusion_ros): catkin, roscpp, the message packages, tf2, roscore/roslaunch,
+  # rostest, rosrun, and the Python message modules that rostopic echo and rosbag need.
+  ros-core-dev libtf2-ros-dev libtf2-msgs-dev python3-rostest rosbash
+  python3-std-msgs python3-sensor-msgs python3-geometry-msgs python3-nav-msgs python3-diagnostic-msgs
+  python3-tf2-msgs python3-rosgraph-msgs
 )
 
 missing=()
@@ -26,5 +31,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 echo "setup: building with colcon"
-colcon build --base-paths . --event-handlers console_cohesion+ \
+# The library (root) and the ROS package nested in ros_wrapper/: name both, so that discovery
+# finds the nested package after the first build too.
+colcon build --base-paths . ros_wrapper --event-handlers console_cohesion+ \
   --cmake-args -G Ninja -DCMAKE_BUILD_TYPE=Release
