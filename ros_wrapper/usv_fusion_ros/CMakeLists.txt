@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 set(_msg_deps roscpp std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs tf2 tf2_ros tf2_msgs)
-find_package(catkin REQUIRED COMPONENTS ${_msg_deps} rosgraph_msgs)
+find_package(catkin REQUIRED COMPONENTS ${_msg_deps} rosgraph_msgs rosbag)
 find_package(usv_fusion 0.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
@@ -41,9 +41,14 @@ add_executable(replay_seeds tools/replay_seeds.cpp)
 target_include_directories(replay_seeds PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(replay_seeds PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
 
-install(TARGETS usv_fusion_node realtime_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The rostest's run as a bag, with the truth (README: rosbag example, side-by-side comparison).
+add_executable(scenario_to_bag tools/scenario_to_bag.cpp)
+target_include_directories(scenario_to_bag PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(scenario_to_bag PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
+
+install(TARGETS usv_fusion_node realtime_probe scenario_to_bag replay_seeds RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS scripts/measure_realtime.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/measure_realtime.sh scripts/score_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # One configuration file for the daemon, fuse_log and the node: the repository's own.
 set(USV_FUSION_CONFIG ${CMAKE_CURRENT_SOURCE_DIR}/../../config/usv_fusion.yaml CACHE FILEPATH
     "The library's YAML configuration that launch/usv_fusion.launch loads")

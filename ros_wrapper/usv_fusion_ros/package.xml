@@ -18,6 +18,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
+  <depend>rosbag</depend>
   <depend>yaml-cpp</depend>
   <depend>geographiclib</depend>
   <depend>eigen</depend>
