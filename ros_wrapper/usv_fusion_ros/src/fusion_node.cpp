@@ -286,6 +286,11 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   } else if (s.flags & usv_fusion::kNavFault) {
     f.level = DiagnosticStatus::ERROR;
     f.message = "filter fault since the last initialisation";
+  } else if (k.out_of_order + k.time_suspect > dropped_at_last_report_) {
+    f.level = DiagnosticStatus::WARN;
+    f.message = std::to_string(k.out_of_order + k.time_suspect - dropped_at_last_report_) +
+                " samples dropped for their time since the last report (out_of_order, time_suspect: more than "
+                "timing.backward_tolerance_s older than the filter, or an unconfirmed jump)";
   } else if (s.dead_reckoning()) {
     f.level = DiagnosticStatus::WARN;
     f.message = "dead reckoning: no GPS fix used within gps.timeout_s";
@@ -331,6 +336,7 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   add(f, "gap_reinits", k.gap_reinits);
   add(f, "fault_reinits", k.fault_reinits);
   add(f, "initialisations", k.initialisations);
+  dropped_at_last_report_ = k.out_of_order + k.time_suspect;
   out.status.push_back(f);
 
   // One status per input topic: rate, age, refusals. Its timeout is the library's for that sensor.

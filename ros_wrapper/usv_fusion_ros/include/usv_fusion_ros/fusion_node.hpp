@@ -106,6 +106,7 @@ class FusionNode {
 
   std::array<TopicCounters, kNumInputs> counters_{};
   std::uint64_t published_ = 0;
+  std::uint64_t dropped_at_last_report_ = 0;  // out_of_order + time_suspect at the last diagnostics
 
   // Output grid: publish when the engine's time reaches next_tick_ / frequency.
   bool have_tick_ = false;
