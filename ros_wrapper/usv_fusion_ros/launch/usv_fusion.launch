@@ -22,8 +22,11 @@
   <arg name="heading" default="heading"/>
   <arg name="imu" default="imu/data"/>
   <arg name="nmea_sentence" default="nmea_sentence"/>
+  <!-- e.g. "chrt -f 50" for real-time scheduling (README, "Real time and CPU") -->
+  <arg name="launch_prefix" default=""/>
 
-  <node pkg="usv_fusion_ros" type="usv_fusion_node" name="usv_fusion_node" output="screen" required="true">
+  <node pkg="usv_fusion_ros" type="usv_fusion_node" name="usv_fusion_node" output="screen" required="true"
+        launch-prefix="$(arg launch_prefix)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="odom_frame" value="$(arg odom_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>

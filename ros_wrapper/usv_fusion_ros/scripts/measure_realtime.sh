@@ -23,8 +23,12 @@ for _ in $(seq 100); do rosparam list >/dev/null 2>&1 && break; sleep 0.1; done
 rosparam load "$CONFIG" /usv_fusion_node
 # rosrun execs the node, so $! is the node's own pid.
 # USV_FUSION_NODE_ARGS: extra private parameters, e.g. "_publish_tf:=false".
-rosrun usv_fusion_ros usv_fusion_node __name:=usv_fusion_node ${USV_FUSION_NODE_ARGS:-} >"$ROS_HOME/node.log" 2>&1 &
+# USV_FUSION_RT_PRIORITY=N: run the node and the probe with SCHED_FIFO priority N (chrt), as a
+# real-time deployment would (launch file: launch_prefix:="chrt -f N").
+RT=()
+if [ -n "${USV_FUSION_RT_PRIORITY:-}" ]; then RT=(chrt -f "$USV_FUSION_RT_PRIORITY"); fi
+"${RT[@]}" rosrun usv_fusion_ros usv_fusion_node __name:=usv_fusion_node ${USV_FUSION_NODE_ARGS:-} >"$ROS_HOME/node.log" 2>&1 &
 node=$!
 pids+=($node)
-echo "usv_fusion_node pid $node; load average: $(cut -d' ' -f1-3 /proc/loadavg); $(nproc) cores"
-rosrun usv_fusion_ros realtime_probe --duration "$SECONDS_TO_MEASURE" --pid "$node"
+echo "usv_fusion_node pid $node; load average: $(cut -d' ' -f1-3 /proc/loadavg); $(nproc) cores; scheduling: ${RT[*]:-normal}"
+"${RT[@]}" rosrun usv_fusion_ros realtime_probe --duration "$SECONDS_TO_MEASURE" --pid "$node"

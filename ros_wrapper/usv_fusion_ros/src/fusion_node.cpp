@@ -57,7 +57,6 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       settings_(load(pnh_)),
       engine_(settings_.engine),
       decoder_(usv_fusion::nmea::DecodeOptions{settings_.node.nmea_lenient_checksum}),
-      tf_listener_(tf_buffer_),
       mounts_(tf_buffer_, settings_.node.frames.base) {
   publish_config(pnh_, engine_.config());
   const auto& c = engine_.config();
@@ -79,6 +78,12 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   imu_sub_ = sensor_nh_.subscribe("imu/data", kImuQueue, &FusionNode::on_imu, this, hints);
   if (p_.use_nmea_sentence)
     nmea_sub_ = sensor_nh_.subscribe("nmea_sentence", kNmeaQueue, &FusionNode::on_nmea, this, hints);
+
+  // tf goes through the spinner thread, not inline: the node publishes /tf and /tf_static itself,
+  // from inside its sensor callbacks, and roscpp delivers those to its own subscribers at once.
+  // The tf2 buffer has its own lock.
+  tf_static_sub_ = nh_.subscribe<tf2_msgs::TFMessage>(
+      "/tf_static", 100, [this](const tf2_msgs::TFMessageConstPtr& m) { on_tf(m, true); }, ros::VoidConstPtr(), hints);
 
   diag_timer_ = nh_.createTimer(ros::Duration(p_.diagnostics_period_s), &FusionNode::on_diagnostics, this);
 
@@ -135,7 +140,7 @@ void FusionNode::on_heading(const geometry_msgs::QuaternionStampedConstPtr& m) {
   // A heading sensor's frame (nmea_navsat_driver: "gps") often has no tf: it is then taken as
   // aligned with the base frame (as navsat_transform does), counted and warned about.
   Eigen::Quaterniond mount;
-  if (!mounts_.rotation(m->header.frame_id, c.last_receipt, mount)) {
+  if (!this->mount(kHeading, m->header.frame_id, c.last_receipt, mount)) {
     mount.setIdentity();
     ++c.assumed_aligned;
     ROS_WARN_ONCE("usv_fusion_node: no transform %s <- %s for the heading; taking the heading sensor as aligned with %s (%s)",
@@ -153,7 +158,7 @@ void FusionNode::on_imu(const sensor_msgs::ImuConstPtr& m) {
   c.last_receipt = ros::Time::now();
   if (m->header.stamp.isZero()) return refuse(kImu, Refusal::no_stamp);
   Eigen::Quaterniond mount;
-  if (!mounts_.rotation(m->header.frame_id, c.last_receipt, mount))
+  if (!this->mount(kImu, m->header.frame_id, c.last_receipt, mount))
     return refuse(kImu, Refusal::no_transform, mounts_.error().c_str());
   usv_fusion::ImuSample s;
   if (const Refusal r = to_imu(*m, time_base_.to_engine(m->header.stamp), mount, s); r != Refusal::none)
@@ -165,6 +170,36 @@ void FusionNode::on_imu(const sensor_msgs::ImuConstPtr& m) {
   yaw_rate_rps_ = s.gyro_rps.z();
   yaw_rate_var_ = var_zz > 0.0 && std::isfinite(var_zz) ? var_zz : kUnknownVariance;
   push(kImu, s);
+}
+
+void FusionNode::on_tf(const tf2_msgs::TFMessageConstPtr& m, bool is_static) {
+  for (const auto& t : m->transforms) {
+    try {
+      tf_buffer_.setTransform(t, is_static ? "tf_static" : "tf", is_static);
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(10.0, "usv_fusion_node: a transform on %s was refused by tf2: %s", is_static ? "/tf_static" : "/tf",
+                        e.what());
+    }
+  }
+}
+
+bool FusionNode::mount(std::size_t, const std::string& frame, const ros::Time& now, Eigen::Quaterniond& q) {
+  if (mounts_.rotation(frame, now, q)) return true;
+  if (!want_dynamic_tf_) {
+    // Not on /tf_static (yet): read /tf as well from now on. Subscribing talks to the master, so it
+    // is done from the spinner thread, not here in the network thread.
+    want_dynamic_tf_ = true;
+    ROS_INFO("usv_fusion_node: no transform %s <- %s on /tf_static; reading /tf too", p_.frames.base.c_str(), frame.c_str());
+    tf_subscribe_timer_ = nh_.createWallTimer(
+        ros::WallDuration(0.001),
+        [this](const ros::WallTimerEvent&) {
+          tf_sub_ = nh_.subscribe<tf2_msgs::TFMessage>(
+              "/tf", 1000, [this](const tf2_msgs::TFMessageConstPtr& msg) { on_tf(msg, false); }, ros::VoidConstPtr(),
+              ros::TransportHints().tcpNoDelay());
+        },
+        true);
+  }
+  return false;
 }
 
 void FusionNode::on_nmea(const std_msgs::StringConstPtr& m) {
@@ -247,7 +282,7 @@ void FusionNode::publish_static_frames(const usv_fusion::NavState& s) {
 // ---- diagnostics ---------------------------------------------------------------------------
 
 void FusionNode::on_diagnostics(const ros::TimerEvent&) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
   diagnostic_msgs::DiagnosticArray a;
   const ros::Time now = ros::Time::now();
   a.header.stamp = now;

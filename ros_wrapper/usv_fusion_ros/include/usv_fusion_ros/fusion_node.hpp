@@ -19,7 +19,8 @@
 #include <std_msgs/String.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <tf2_ros/transform_listener.h>
+#include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/buffer.h>
 
 #include <array>
 #include <cstdint>
@@ -69,6 +70,8 @@ class FusionNode {
   void on_heading(const geometry_msgs::QuaternionStampedConstPtr& m);
   void on_imu(const sensor_msgs::ImuConstPtr& m);
   void on_nmea(const std_msgs::StringConstPtr& m);
+  void on_tf(const tf2_msgs::TFMessageConstPtr& m, bool is_static);
+  bool mount(std::size_t input, const std::string& frame, const ros::Time& now, Eigen::Quaterniond& q);
   void on_diagnostics(const ros::TimerEvent&);
 
   void refuse(Input in, Refusal r, const char* detail = nullptr);
@@ -85,7 +88,7 @@ class FusionNode {
   static Settings load(const ros::NodeHandle& pnh);
 
   ros::NodeHandle nh_, pnh_;
-  std::mutex mutex_;                    // the sensor callbacks (network thread) vs the diagnostics timer
+  std::recursive_mutex mutex_;          // the sensor callbacks (network thread) vs the diagnostics timer
   InlineCallbackQueue inline_queue_{mutex_};
   ros::NodeHandle sensor_nh_;           // nh_ with inline_queue_: sensor callbacks run on receipt
   Settings settings_;
@@ -94,8 +97,12 @@ class FusionNode {
   usv_fusion::nmea::SampleDecoder decoder_;
   TimeBase time_base_;
 
+  // Sensor mounts. /tf_static is always read; /tf only once a sensor frame is not found there
+  // (so the node does not read its own odom -> base_link at 50 Hz for nothing).
   tf2_ros::Buffer tf_buffer_;
-  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber tf_static_sub_, tf_sub_;
+  ros::WallTimer tf_subscribe_timer_;
+  bool want_dynamic_tf_ = false;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   tf2_ros::StaticTransformBroadcaster static_broadcaster_;
   MountLookup mounts_;
