@@ -24,7 +24,8 @@ constexpr const char* kOutcomeNames[] = {
 static_assert(sizeof(kOutcomeNames) / sizeof(kOutcomeNames[0]) == usv_fusion::kNumSampleOutcomes,
               "a name for every SampleOutcome");
 
-// Subscriber queues: a second of the fastest sensor, so that a busy moment drops nothing.
+// roscpp's subscriber queues. The callbacks run inline, so a queue holds at most the message being
+// handled; a backlog waits in the socket. Sized as a second of each sensor all the same.
 constexpr std::uint32_t kImuQueue = 1000;
 constexpr std::uint32_t kQueue = 100;
 constexpr std::uint32_t kNmeaQueue = 1000;  // every sentence of a serial line, IMU included
@@ -64,7 +65,7 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
            p_.frames.odom.c_str(), p_.frames.base.c_str(), p_.frequency, p_.publish_tf ? "on" : "off",
            p_.heading == HeadingConvention::enu ? "enu" : "compass",
            c.datum.use_configured ? ("the datum " + std::to_string(c.datum.lat_deg) + ", " + std::to_string(c.datum.lon_deg)).c_str()
-                                  : "the first good fix");
+                                  : "the first confirmed fix");
 
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry/filtered", 50);
   fix_pub_ = nh_.advertise<sensor_msgs::NavSatFix>("fix/filtered", 50);
@@ -140,7 +141,7 @@ void FusionNode::on_heading(const geometry_msgs::QuaternionStampedConstPtr& m) {
   // A heading sensor's frame (nmea_navsat_driver: "gps") often has no tf: it is then taken as
   // aligned with the base frame (as navsat_transform does), counted and warned about.
   Eigen::Quaterniond mount;
-  if (!this->mount(kHeading, m->header.frame_id, c.last_receipt, mount)) {
+  if (!this->mount(m->header.frame_id, c.last_receipt, mount)) {
     mount.setIdentity();
     ++c.assumed_aligned;
     ROS_WARN_ONCE("usv_fusion_node: no transform %s <- %s for the heading; taking the heading sensor as aligned with %s (%s)",
@@ -158,7 +159,7 @@ void FusionNode::on_imu(const sensor_msgs::ImuConstPtr& m) {
   c.last_receipt = ros::Time::now();
   if (m->header.stamp.isZero()) return refuse(kImu, Refusal::no_stamp);
   Eigen::Quaterniond mount;
-  if (!this->mount(kImu, m->header.frame_id, c.last_receipt, mount))
+  if (!this->mount(m->header.frame_id, c.last_receipt, mount))
     return refuse(kImu, Refusal::no_transform, mounts_.error().c_str());
   usv_fusion::ImuSample s;
   if (const Refusal r = to_imu(*m, time_base_.to_engine(m->header.stamp), mount, s); r != Refusal::none)
@@ -183,7 +184,7 @@ void FusionNode::on_tf(const tf2_msgs::TFMessageConstPtr& m, bool is_static) {
   }
 }
 
-bool FusionNode::mount(std::size_t, const std::string& frame, const ros::Time& now, Eigen::Quaterniond& q) {
+bool FusionNode::mount(const std::string& frame, const ros::Time& now, Eigen::Quaterniond& q) {
   if (mounts_.rotation(frame, now, q)) return true;
   if (!want_dynamic_tf_) {
     // Not on /tf_static (yet): read /tf as well from now on. Subscribing talks to the master, so it

@@ -342,9 +342,10 @@ int main(int argc, char** argv) {
     lost = lost || rx != static_cast<long long>(sent[k]) || rf != 0;
   }
   const long long samples = value("usv_fusion: filter", "samples");
-  std::printf("engine: %lld samples accounted for (pushed %lld), out_of_order %lld\n", samples, pushed,
-              value("usv_fusion: filter", "out_of_order"));
-  lost = lost || samples != pushed;
-  std::printf("%s\n", lost ? "RESULT: messages were lost or refused" : "RESULT: no message lost");
+  const long long late = value("usv_fusion: filter", "out_of_order") + value("usv_fusion: filter", "time_suspect");
+  std::printf("engine: %lld samples accounted for (pushed %lld), dropped for their time (out_of_order + time_suspect) %lld\n",
+              samples, pushed, late);
+  lost = lost || samples != pushed || late != 0;
+  std::printf("%s\n", lost ? "RESULT: messages were lost, refused or dropped" : "RESULT: no message lost, refused or dropped");
   return lost ? 1 : 0;
 }

@@ -71,7 +71,8 @@ class FusionNode {
   void on_imu(const sensor_msgs::ImuConstPtr& m);
   void on_nmea(const std_msgs::StringConstPtr& m);
   void on_tf(const tf2_msgs::TFMessageConstPtr& m, bool is_static);
-  bool mount(std::size_t input, const std::string& frame, const ros::Time& now, Eigen::Quaterniond& q);
+  /// The rotation base <- frame, from tf; false (and /tf subscribed from then on) when unknown.
+  bool mount(const std::string& frame, const ros::Time& now, Eigen::Quaterniond& q);
   void on_diagnostics(const ros::TimerEvent&);
 
   void refuse(Input in, Refusal r, const char* detail = nullptr);
