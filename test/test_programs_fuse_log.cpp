@@ -170,7 +170,9 @@ TEST(FuseLogBadInput, Item3_JunkTimesFarAheadNeitherHangNorExtrapolate) {
   ASSERT_EQ(f.run.exit_code, 0) << f.run.describe();
   EXPECT_EQ(f.csv, base_csv()) << "three junk lines changed the track";
   EXPECT_EQ(summary_count(f.run.err, "times out of range"), 1) << f.run.err;  // the line at 1e12 s
-  EXPECT_EQ(summary_count(f.run.err, "time suspect"), 1) << f.run.err;        // the IMU line at 1e9 s
+  // the IMU line at 1e9 s, and the GGA 1000 s after the end: its UTC agrees, but a gap re-initialises,
+  // so one fix is not enough to confirm it (TimeBase)
+  EXPECT_EQ(summary_count(f.run.err, "time suspect"), 2) << f.run.err;
   EXPECT_LT(f.rows.back().t, 60.0);
 }
 

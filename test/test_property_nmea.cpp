@@ -154,8 +154,9 @@ TEST(PropertyNmea, RmcRoundTrip) {
     SampleDecoder dec;
     const DecodeResult r = dec.decode(line, 1.0);
     ASSERT_EQ(r.error, Error::none) << line;
-    const bool measured = d.mode == 'A' || d.mode == 'D' || d.mode == 'P' || d.mode == 'R' || d.mode == 'F';
-    EXPECT_EQ(r.count, d.valid && measured ? 2 : 1) << line;
+    // A valid RMC gives a fix and a velocity whatever its mode: the decoder passes the FAA mode on
+    // as the samples' quality and the engine refuses non-measurements (counted there).
+    EXPECT_EQ(r.count, d.valid ? 2 : 1) << line;
   });
 }
 

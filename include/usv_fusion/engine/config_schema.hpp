@@ -141,7 +141,8 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
   v(KeyInfo{"timing", "history_s", positive(5), "how late a measurement may be fused at its time"},
     c.timing.history_s);
   // ukf
-  v(KeyInfo{"ukf", "alpha", positive(10), "Merwe sigma-point spread"}, c.ukf.alpha);
+  // alpha below 1e-3 leaves the weights no precision (1e-200 underflowed alpha^2 to 0: the fuzzer's find)
+  v(KeyInfo{"ukf", "alpha", closed(1e-3, 10), "Merwe sigma-point spread"}, c.ukf.alpha);
   v(KeyInfo{"ukf", "beta", closed(0, 10), "prior knowledge of the distribution (2: Gaussian)"}, c.ukf.beta);
   v(KeyInfo{"ukf", "kappa", closed(-4, 100), "secondary scaling"}, c.ukf.kappa);
 }
