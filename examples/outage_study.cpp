@@ -2,6 +2,9 @@
 // (five 60 m GPS jumps, five 45 deg compass jumps, a 30 s GPS outage) on scenario 2, seed by seed,
 // and what GPS velocity updates are worth.
 //   outage_study [--seeds N] [--config YAML]
+// Without --config the product's engine runs on paper_conditions() (engine/config_presets.hpp):
+// this reproduces the paper's conditions (white GPS noise, no latency), which the simulator's
+// defaults are.
 // Exit status (io/exit_codes.hpp): 0 done; 1 standard output cannot be written (the reason on
 // standard error); 2 usage or configuration error.
 #include <CLI/CLI.hpp>
@@ -9,6 +12,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "usv_fusion/engine/config_presets.hpp"
 #include "usv_fusion/eval/scenario_run.hpp"
 #include "usv_fusion/io/cli.hpp"
 #include "usv_fusion/io/exit_codes.hpp"
@@ -38,12 +42,12 @@ int main(int argc, char** argv) {
   int seeds = 20;
   std::string config_path;
   app.add_option("--seeds", seeds, "seeds")->check(CLI::Range(1, 10000));
-  app.add_option("--config", config_path, "engine configuration (YAML) for the product's engine");
+  app.add_option("--config", config_path, "engine configuration (YAML) for the product's engine; default: paper_conditions()");
   if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
 
   eval::RunOptions o;
   if (auto c = load_config_or_report(config_path, "outage_study", std::cerr)) {
-    o.engine = *c;
+    o.engine = config_path.empty() ? paper_conditions() : *c;  // the paper's sensors, as simulated
   } else {
     return io::kExitUsage;
   }

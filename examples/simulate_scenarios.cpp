@@ -1,9 +1,15 @@
-// simulate_scenarios: the paper's Section V through the product's own path.
-//   simulate_scenarios --out DIR [--seeds N] [--threads N] [--config YAML] [--no-plots]
-// For each scenario: a Monte Carlo over seeds of Simulator -> timestamped log -> SampleDecoder ->
-// FusionEngine (UKF; and the EKF and the paper's 5-state UKF on the same log). Writes CSVs of
-// truth, raw and fused (seed 0), RMSE over time across seeds, per-seed RMSEs, summary.json,
-// summary.md, and the figures (scripts/plot_results.py, matplotlib, run without a shell).
+// simulate_scenarios: the paper's Section V and issue 9's "at sea" Monte Carlo through the
+// product's own path.
+//   simulate_scenarios --out DIR [--seeds N] [--sea-seeds N] [--threads N] [--config YAML] [--no-plots]
+// Section V, for each scenario: a Monte Carlo over seeds of Simulator -> timestamped log ->
+// SampleDecoder -> FusionEngine (UKF; and the EKF and the paper's 5-state UKF on the same log),
+// under the paper's conditions (the simulator's defaults) with the engine on paper_conditions()
+// (engine/config_presets.hpp). At sea (issue 9, eval/at_sea.hpp): both scenarios with every
+// standard at-sea effect, --sea-seeds seeds, the engine on its embedded defaults (EngineConfig{},
+// tuned for a consumer receiver at sea), scored by the five criteria per seed. With --config
+// both parts use that file. Writes CSVs of truth, raw and fused (seed 0), RMSE over time across
+// seeds, per-seed RMSEs, at_sea/<scenario>_seeds.csv, summary.json ("scenario1", "scenario2",
+// "at_sea"), summary.md, and the figures (scripts/plot_results.py, matplotlib, run without a shell).
 // Every file is written whole or not at all (io/output_file.hpp). Exit status
 // (io/exit_codes.hpp): 0 done; 1 a file cannot be written or plotting failed (path and reason on
 // standard error; the files written before stay complete); 2 usage or configuration error.
@@ -19,6 +25,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include "usv_fusion/engine/config_presets.hpp"
+#include "usv_fusion/eval/at_sea.hpp"
 #include "usv_fusion/eval/monte_carlo.hpp"
 #include "usv_fusion/io/cli.hpp"
 #include "usv_fusion/io/exit_codes.hpp"
@@ -168,10 +176,11 @@ nlohmann::json scenario_json(const eval::ScenarioSummary& m, const sim::Scenario
 
 std::string pm(const eval::Spread& s, const char* f) { return fmt(f, s.mean()) + " ± " + fmt(f, s.stddev()); }
 
-std::string markdown(const std::vector<std::pair<eval::ScenarioSummary, sim::Scenario>>& all) {
+std::string markdown(const std::vector<std::pair<eval::ScenarioSummary, sim::Scenario>>& all, const std::string& engine_name) {
   std::ostringstream o;
   const int seeds = all.empty() ? 0 : all.front().first.seeds;
   o << "# Section V results: raw sensors against fused (mean ± std over " << seeds << " seeds)\n\n";
+  o << "The paper's conditions (white GPS noise, level hull, no latency); engine: " << engine_name << ".\n\n";
   o << "| scenario | quantity | raw | fused (UKF) | reduction | EKF (same model) | paper's 5-state UKF |\n";
   o << "|---|---|---|---|---|---|---|\n";
   for (const auto& [m, sc] : all) {
@@ -190,6 +199,134 @@ std::string markdown(const std::vector<std::pair<eval::ScenarioSummary, sim::Sce
        "of the UKF (dimension 2, consistent between 1 and 4):";
   for (const auto& [m, sc] : all) o << " " << sc.name << " " << fmt("%.2f", m.ukf.nees_pos.mean()) << ";";
   o << "\n";
+  return o.str();
+}
+
+
+// --- at sea (issue 9) ---
+
+const char* verdict(bool ok) { return ok ? "PASS" : "FAIL"; }
+
+struct SeaCriterion {
+  const char* key;
+  const char* text;
+  bool eval::AtSeaChecks::*which;
+};
+const SeaCriterion kSeaCriteria[] = {
+    {"fused_within_floor", "1. fused position RMSE <= RMS of the GPS error's correlated part", &eval::AtSeaChecks::pos_within_floor},
+    {"nees_in_range", "2. mean position NEES (2 dof) in [1, 4]", &eval::AtSeaChecks::nees_in_range},
+    {"heading_reduced", "3. heading RMSE <= 0.75 x raw compass", &eval::AtSeaChecks::heading_reduced},
+    {"not_worse_than_gps", "4. fused position RMSE <= raw GPS", &eval::AtSeaChecks::not_worse_than_gps},
+    {"no_resets", "5. no resets", &eval::AtSeaChecks::no_resets},
+};
+
+nlohmann::json at_sea_json(const eval::AtSeaStudy& s) {
+  const int n = static_cast<int>(s.seeds.size());
+  const eval::AtSeaChecks all = s.all_seeds();
+  nlohmann::json crit = nlohmann::json::object();
+  for (const auto& c : kSeaCriteria)
+    crit[c.key] = {{"seeds_passing", s.passing(c.which)}, {"seeds", n}, {"every_seed", all.*c.which}};
+  const auto flo = s.over([](const eval::AtSeaSeed& x) { return x.pos_over_floor(); });
+  nlohmann::json failures = nlohmann::json::array();
+  for (const auto& x : s.seeds) {
+    const eval::AtSeaChecks k = eval::check(x);
+    if (k.all()) continue;
+    nlohmann::json f = {{"seed", x.seed}, {"fused_over_floor", x.pos_over_floor()}, {"nees_pos", x.nees_pos},
+                        {"gps_markov_sigma_m", x.gps_markov_sigma_m}, {"gps_markov_tau_s", x.gps_markov_tau_s},
+                        {"gps_latency_s", x.gps_latency_s}};
+    nlohmann::json failed = nlohmann::json::array();
+    for (const auto& c : kSeaCriteria)
+      if (!(k.*c.which)) failed.push_back(c.key);
+    f["failed"] = failed;
+    failures.push_back(f);
+  }
+  return {{"seeds", n},
+          {"duration_s", s.duration_s},
+          {"effects", s.effects.to_string()},
+          {"criteria", crit},
+          {"all_criteria_every_seed", all.all()},
+          {"fused_over_floor", spread_json(flo)},
+          {"floor_m", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.floor_m; }))},
+          {"pos_rmse_fused", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.pos_m; }))},
+          {"pos_rmse_raw", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.raw_gps_m; }))},
+          {"fused_over_raw_gps", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.pos_over_raw(); }))},
+          {"nees_pos", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.nees_pos; }))},
+          {"heading_over_raw_compass", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.hdg_over_raw(); }))},
+          {"hdg_rmse_fused", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.hdg_deg; }))},
+          {"hdg_rmse_raw", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.raw_compass_deg; }))},
+          {"worst_pos_err_m", spread_json(s.over([](const eval::AtSeaSeed& x) { return x.worst_pos_m; }))},
+          {"resets", s.total(&eval::AtSeaSeed::resets)},
+          {"fixes_gated", s.total(&eval::AtSeaSeed::fixes_gated)},
+          {"filter_faults", s.total(&eval::AtSeaSeed::filter_faults)},
+          {"rejected_sentences", s.total(&eval::AtSeaSeed::rejected_sentences)},
+          {"failing_seeds", failures},
+          {"runtime_s", s.runtime_s}};
+}
+
+void write_at_sea_seeds(const fs::path& p, const eval::AtSeaStudy& s) {
+  write_file(p, [&](std::ostream& o) {
+    o << "seed,floor_m,raw_gps_m,fused_m,fused_over_floor,nees_pos,raw_compass_deg,fused_hdg_deg,resets,"
+         "gps_markov_sigma_m,gps_markov_tau_s,gps_latency_s,roll_amplitude_deg,current_mps,";
+    for (const auto& c : kSeaCriteria) o << c.key << (&c == &kSeaCriteria[4] ? "\n" : ",");
+    char b[512];
+    for (const auto& x : s.seeds) {
+      std::snprintf(b, sizeof b, "%llu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%llu,%.3f,%.1f,%.3f,%.2f,%.3f,",
+                    static_cast<unsigned long long>(x.seed), x.floor_m, x.raw_gps_m, x.pos_m, x.pos_over_floor(),
+                    x.nees_pos, x.raw_compass_deg, x.hdg_deg, static_cast<unsigned long long>(x.resets),
+                    x.gps_markov_sigma_m, x.gps_markov_tau_s, x.gps_latency_s, x.roll_amplitude_deg, x.current_mps);
+      o << b;
+      const eval::AtSeaChecks k = eval::check(x);
+      for (const auto& c : kSeaCriteria) o << (k.*c.which ? 1 : 0) << (&c == &kSeaCriteria[4] ? "\n" : ",");
+    }
+  });
+}
+
+std::string at_sea_markdown(const std::vector<eval::AtSeaStudy>& studies, const std::string& engine_name) {
+  std::ostringstream o;
+  if (studies.empty()) return {};
+  o << "\n# At sea (issue 9): the five criteria per seed (" << studies.front().seeds.size() << " seeds per scenario)\n\n";
+  o << "Effects: " << studies.front().effects.to_string() << " (docs/scenarios.md, \"At sea\"); engine: " << engine_name
+    << ".\n\n";
+  o << "| criterion (must hold on every seed) |";
+  for (const auto& s : studies) o << " " << s.scenario << " |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < studies.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& c : kSeaCriteria) {
+    o << "| " << c.text << " |";
+    for (const auto& s : studies)
+      o << " " << s.passing(c.which) << "/" << s.seeds.size() << " " << verdict(s.all_seeds().*c.which) << " |";
+    o << "\n";
+  }
+  auto row = [&](const char* label, auto f, const char* fm) {
+    o << "| " << label << " |";
+    for (const auto& s : studies) {
+      const auto v = s.over(f);
+      o << " " << fmt(fm, v.mean()) << " (" << fmt(fm, v.min()) << "-" << fmt(fm, v.max()) << ") |";
+    }
+    o << "\n";
+  };
+  row("fused position RMSE / floor, mean (min-max)", [](const eval::AtSeaSeed& x) { return x.pos_over_floor(); }, "%.2f");
+  row("fused position RMSE / raw GPS", [](const eval::AtSeaSeed& x) { return x.pos_over_raw(); }, "%.2f");
+  row("mean position NEES (ideal 2)", [](const eval::AtSeaSeed& x) { return x.nees_pos; }, "%.2f");
+  row("heading RMSE / raw compass", [](const eval::AtSeaSeed& x) { return x.hdg_over_raw(); }, "%.2f");
+  row("floor [m]", [](const eval::AtSeaSeed& x) { return x.floor_m; }, "%.2f");
+  o << "| resets (summed over seeds) |";
+  for (const auto& s : studies) o << " " << s.total(&eval::AtSeaSeed::resets) << " |";
+  o << "\n\nThe floor is the RMS of the simulated GPS error's Gauss-Markov part over the fixes sent: no filter can "
+       "remove it (it looks like motion). On 20-40 minute runs even the optimal filter exceeds it on some seeds "
+       "(scripts/gm_floor_bound.py, docs/scenarios.md).\n";
+  for (const auto& s : studies)
+    for (const auto& x : s.seeds) {
+      const eval::AtSeaChecks k = eval::check(x);
+      if (k.all()) continue;
+      o << "- " << s.scenario << " seed " << x.seed << ": fused/floor " << fmt("%.3f", x.pos_over_floor()) << ", NEES "
+        << fmt("%.2f", x.nees_pos) << ", GM " << fmt("%.2f", x.gps_markov_sigma_m) << " m / "
+        << fmt("%.0f", x.gps_markov_tau_s) << " s, latency " << fmt("%.2f", x.gps_latency_s) << " s; fails:";
+      for (const auto& c : kSeaCriteria)
+        if (!(k.*c.which)) o << " " << c.key;
+      o << "\n";
+    }
   return o.str();
 }
 
@@ -218,13 +355,16 @@ fs::path find_plot_script() {
 int main(int argc, char** argv) {
   CLI::App app{"Section V of the paper: Monte Carlo of both scenarios through the product's fusion path"};
   std::string out_dir, config_path;
-  int seeds = 100;
+  int seeds = 100, sea_seeds = 20;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool no_plots = false, no_ekf = false, no_paper = false;
   app.add_option("--out", out_dir, "results folder to write")->required();
-  app.add_option("--seeds", seeds, "Monte Carlo seeds per scenario")->check(CLI::Range(1, 100000));
+  app.add_option("--seeds", seeds, "Section V: Monte Carlo seeds per scenario")->check(CLI::Range(1, 100000));
+  app.add_option("--sea-seeds", sea_seeds, "at sea (issue 9): seeds per scenario (0: skip)")->check(CLI::Range(0, 100000));
   app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 256));
-  app.add_option("--config", config_path, "engine configuration (YAML)");
+  app.add_option("--config", config_path,
+                 "engine configuration (YAML) for both parts; default: paper_conditions() for Section V, the embedded "
+                 "defaults at sea");
   app.add_flag("--no-plots", no_plots, "write the CSVs and tables only");
   app.add_flag("--no-ekf", no_ekf, "skip the EKF comparison");
   app.add_flag("--no-paper-model", no_paper, "skip the paper's 5-state UKF");
@@ -232,11 +372,15 @@ int main(int argc, char** argv) {
   io::prepare_signals_for_output();
 
   eval::RunOptions opt;
+  eval::AtSeaOptions sea;
   if (auto c = load_config_or_report(config_path, "simulate_scenarios", std::cerr)) {
-    opt.engine = *c;
+    opt.engine = config_path.empty() ? paper_conditions() : *c;  // the paper's sensors
+    sea.engine = *c;                                             // EngineConfig{} without --config
   } else {
     return io::kExitUsage;
   }
+  const std::string section_v_engine = config_path.empty() ? "paper_conditions() (engine/config_presets.hpp)" : config_path;
+  const std::string sea_engine = config_path.empty() ? "embedded defaults (EngineConfig{})" : config_path;
   opt.run_ekf = !no_ekf;
   opt.run_paper = !no_paper;
   opt.keep_tracks = true;
@@ -269,8 +413,30 @@ int main(int argc, char** argv) {
                 << fmt("%.2f", m.raw_hdg.mean()) << " -> " << fmt("%.2f", m.ukf.hdg.mean()) << " deg\n";
       all.emplace_back(std::move(m), sc);
     }
+    summary["section_v_engine"] = section_v_engine;
+
+    std::vector<eval::AtSeaStudy> studies;
+    if (sea_seeds > 0) {
+      nlohmann::json js = {{"engine", sea_engine}, {"seeds", sea_seeds}};
+      fs::create_directories(out / "at_sea");
+      for (const sim::Scenario& sc : sim::paper_scenarios()) {
+        std::cerr << "simulate_scenarios: at sea, " << sc.name << ", " << sea_seeds << " seeds on " << threads
+                  << " threads ...\n";
+        eval::AtSeaStudy st = eval::run_at_sea(sc, sim::AtSeaEffects::standard(), sea, sea_seeds, threads);
+        write_at_sea_seeds(out / "at_sea" / (sc.name + "_seeds.csv"), st);
+        js[sc.name] = at_sea_json(st);
+        const eval::AtSeaChecks k = st.all_seeds();
+        std::cerr << "simulate_scenarios: at sea, " << sc.name << " done in " << fmt("%.1f", st.runtime_s)
+                  << " s: fused <= floor on " << st.passing(&eval::AtSeaChecks::pos_within_floor) << "/" << sea_seeds
+                  << ", NEES in [1,4] on " << st.passing(&eval::AtSeaChecks::nees_in_range) << "/" << sea_seeds
+                  << (k.all() ? ": all criteria on every seed\n" : ": not every criterion on every seed\n");
+        studies.push_back(std::move(st));
+      }
+      summary["at_sea"] = js;
+    }
     write_file(out / "summary.json", [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
-    write_file(out / "summary.md", [&](std::ostream& o) { o << markdown(all); });
+    write_file(out / "summary.md",
+               [&](std::ostream& o) { o << markdown(all, section_v_engine) << at_sea_markdown(studies, sea_engine); });
 
     if (!no_plots) {
       const fs::path script = find_plot_script();

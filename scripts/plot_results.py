@@ -589,7 +589,7 @@ def main(argv):
         raise MissingInput("required file missing: %s" % sp)
     with open(sp) as f:
         summary = json.load(f)
-    names = sorted(k for k, v in summary.items() if isinstance(v, dict))
+    names = sorted(k for k, v in summary.items() if isinstance(v, dict) and k != "at_sea")  # at_sea: issue 9's table
     if not names:
         raise MissingInput("%s lists no scenario" % sp)
     data = {n: load_scenario(root, n) for n in names}  # check every input before drawing anything

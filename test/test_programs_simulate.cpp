@@ -21,7 +21,7 @@ namespace {
 
 const fs::path kExe = example_program("simulate_scenarios");
 const fs::path kFakePlot = fs::path(USV_FUSION_TEST_DATA_DIR) / "bad_input" / "fake_plot.py";
-const std::vector<std::string> kQuick = {"--seeds", "1", "--threads", "1", "--no-ekf", "--no-paper-model"};
+const std::vector<std::string> kQuick = {"--seeds", "1", "--sea-seeds", "1", "--threads", "1", "--no-ekf", "--no-paper-model"};
 
 std::vector<std::string> args_for(const fs::path& out, std::vector<std::string> extra = {}) {
   std::vector<std::string> a{"--out", out.string()};

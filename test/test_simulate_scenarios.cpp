@@ -1,12 +1,15 @@
 // Issue 4: the paper's Section V as a regression test. A reduced Monte Carlo (10 seeds) of both
 // scenarios must keep fused position and heading RMSE at most 50 % of raw; simulate_scenarios
-// writes the contracted folder (summary.json keys, CSVs).
+// writes the contracted folder (summary.json keys, CSVs), Section V on paper_conditions() and
+// issue 9's at-sea criteria (summary.json "at_sea") on the embedded defaults.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <unistd.h>
 
 #include "usv_fusion/eval/monte_carlo.hpp"
@@ -39,7 +42,7 @@ TEST(SectionV, SimulateScenariosWritesTheContractedFolder) {
   const fs::path exe = fs::path(USV_FUSION_BINARY_DIR) / "examples" / "simulate_scenarios";
   if (!fs::exists(exe)) GTEST_SKIP() << "simulate_scenarios not built at " << exe.string();
   const fs::path out = fs::temp_directory_path() / ("simulate_scenarios_" + std::to_string(::getpid()));
-  const std::string cmd = exe.string() + " --out " + out.string() + " --seeds 2 --no-plots 2> /dev/null";
+  const std::string cmd = exe.string() + " --out " + out.string() + " --seeds 2 --sea-seeds 2 --no-plots 2> /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(out / "summary.json");
   ASSERT_TRUE(in) << "summary.json missing";
@@ -58,5 +61,37 @@ TEST(SectionV, SimulateScenariosWritesTheContractedFolder) {
       EXPECT_TRUE(fs::exists(out / sc / f)) << sc << "/" << f;
   }
   EXPECT_TRUE(fs::exists(out / "summary.md"));
+  // Section V ran on the paper's conditions: its fused position is well under half of raw (on the
+  // at-sea defaults, which expect correlated GPS error, it is ~1/3).
+  EXPECT_NE(j["section_v_engine"].get<std::string>().find("paper_conditions"), std::string::npos);
+  EXPECT_LT(j["scenario1"]["pos_rmse_fused"].get<double>(), 0.25 * j["scenario1"]["pos_rmse_raw"].get<double>());
+  // At sea: both scenarios, the five criteria with per-seed pass counts, on the embedded defaults.
+  ASSERT_TRUE(j.contains("at_sea"));
+  const auto& sea = j["at_sea"];
+  EXPECT_EQ(sea["seeds"].get<int>(), 2);
+  EXPECT_NE(sea["engine"].get<std::string>().find("embedded defaults"), std::string::npos);
+  for (const char* sc : {"scenario1", "scenario2"}) {
+    ASSERT_TRUE(sea.contains(sc)) << sc;
+    const auto& s = sea[sc];
+    for (const char* c : {"fused_within_floor", "nees_in_range", "heading_reduced", "not_worse_than_gps", "no_resets"}) {
+      ASSERT_TRUE(s["criteria"].contains(c)) << sc << "." << c;
+      EXPECT_EQ(s["criteria"][c]["seeds"].get<int>(), 2);
+      const int pass = s["criteria"][c]["seeds_passing"].get<int>();
+      EXPECT_TRUE(pass >= 0 && pass <= 2);
+      EXPECT_EQ(s["criteria"][c]["every_seed"].get<bool>(), pass == 2);
+    }
+    for (const char* k : {"fused_over_floor", "nees_pos", "heading_over_raw_compass", "fused_over_raw_gps"}) {
+      ASSERT_TRUE(s.contains(k)) << sc << "." << k;
+      EXPECT_GT(s[k]["mean"].get<double>(), 0.0) << sc << "." << k;
+      EXPECT_GE(s[k]["max"].get<double>(), s[k]["mean"].get<double>()) << sc << "." << k;
+    }
+    EXPECT_EQ(s["resets"].get<int>(), 0) << sc;
+    EXPECT_LT(s["heading_over_raw_compass"]["max"].get<double>(), 0.75) << sc;
+    EXPECT_TRUE(fs::exists(out / "at_sea" / (std::string(sc) + "_seeds.csv"))) << sc;
+  }
+  std::ifstream md(out / "summary.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("# At sea (issue 9)"), std::string::npos);
+  EXPECT_NE(text.find("1. fused position RMSE <= RMS of the GPS error's correlated part"), std::string::npos);
   fs::remove_all(out);
 }
