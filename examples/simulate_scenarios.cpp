@@ -8,7 +8,7 @@
 // standard at-sea effect, --sea-seeds seeds, the engine on its embedded defaults (EngineConfig{},
 // tuned for a consumer receiver at sea), scored by the five criteria per seed. With --config
 // both parts use that file. Writes CSVs of truth, raw and fused (seed 0), RMSE over time across
-// seeds, per-seed RMSEs, at_sea/<scenario>_seeds.csv, summary.json ("scenario1", "scenario2",
+// seeds, per-seed RMSEs, at_sea/<scenario>_seeds.csv and _seed0_{fused,gps}.csv, summary.json ("scenario1", "scenario2",
 // "at_sea"), summary.md, and the figures (scripts/plot_results.py, matplotlib, run without a shell).
 // Every file is written whole or not at all (io/output_file.hpp). Exit status
 // (io/exit_codes.hpp): 0 done; 1 a file cannot be written or plotting failed (path and reason on
@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -281,6 +282,37 @@ void write_at_sea_seeds(const fs::path& p, const eval::AtSeaStudy& s) {
   });
 }
 
+/// Seed 0's error over time at sea (for the figure): the fused error on the output grid, and per
+/// fix the raw GPS error and the norm of its Gauss-Markov part (what the floor is the RMS of).
+void write_at_sea_track(const fs::path& dir, const std::string& name, const sim::Scenario& sc,
+                        const eval::AtSeaOptions& sea) {
+  eval::RunOptions ro;
+  ro.engine = sea.engine;
+  ro.sim = eval::at_sea_sim_config(0, sim::AtSeaEffects::standard(), sea);
+  ro.rate_hz = sea.rate_hz;
+  ro.run_ekf = false;
+  ro.keep_tracks = true;
+  const eval::RunResult r = eval::run_scenario(sc, ro, 0);
+  write_file(dir / (name + "_seed0_fused.csv"), [&](std::ostream& o) {
+    o << "t,pos_err,std_east,std_north\n";
+    char b[128];
+    for (const auto& p : r.ukf.track) {
+      std::snprintf(b, sizeof b, "%.2f,%.3f,%.3f,%.3f\n", p.t, p.pos_err, p.std_east, p.std_north);
+      o << b;
+    }
+  });
+  write_file(dir / (name + "_seed0_gps.csv"), [&](std::ostream& o) {
+    o << "t,raw_err,gm_err\n";
+    char b[128];
+    const std::size_t n = std::min(r.raw_gps.size(), r.sim.gps_errors.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      std::snprintf(b, sizeof b, "%.2f,%.3f,%.3f\n", r.sim.gps_errors[i].t_fix, r.raw_gps[i].err,
+                    r.sim.gps_errors[i].markov_en.norm());
+      o << b;
+    }
+  });
+}
+
 std::string at_sea_markdown(const std::vector<eval::AtSeaStudy>& studies, const std::string& engine_name) {
   std::ostringstream o;
   if (studies.empty()) return {};
@@ -417,13 +449,14 @@ int main(int argc, char** argv) {
 
     std::vector<eval::AtSeaStudy> studies;
     if (sea_seeds > 0) {
-      nlohmann::json js = {{"engine", sea_engine}, {"seeds", sea_seeds}};
+      nlohmann::json js = {{"engine", sea_engine}, {"seeds", sea_seeds}, {"seed0_tracks", true}};
       fs::create_directories(out / "at_sea");
       for (const sim::Scenario& sc : sim::paper_scenarios()) {
         std::cerr << "simulate_scenarios: at sea, " << sc.name << ", " << sea_seeds << " seeds on " << threads
                   << " threads ...\n";
         eval::AtSeaStudy st = eval::run_at_sea(sc, sim::AtSeaEffects::standard(), sea, sea_seeds, threads);
         write_at_sea_seeds(out / "at_sea" / (sc.name + "_seeds.csv"), st);
+        write_at_sea_track(out / "at_sea", sc.name, sc, sea);
         js[sc.name] = at_sea_json(st);
         const eval::AtSeaChecks k = st.all_seeds();
         std::cerr << "simulate_scenarios: at sea, " << sc.name << " done in " << fmt("%.1f", st.runtime_s)

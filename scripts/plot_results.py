@@ -579,6 +579,45 @@ def load_scenario(root, name):
     return d
 
 
+# ----------------------------------------------------------------------------------------------
+# at sea (issue 9): one seed's errors over time
+
+def fig_at_sea(root, sea):
+    """RESULTS_DIR/at_sea/fig_at_sea_seed0.png: per scenario, seed 0's raw GPS error, the norm of
+    its Gauss-Markov part (the floor is its RMS) and the fused error, over time."""
+    names = sorted(k for k, v in sea.items() if isinstance(v, dict))
+    d = os.path.join(root, "at_sea")
+    data = []
+    for n in names:
+        fp, gp = os.path.join(d, "%s_seed0_fused.csv" % n), os.path.join(d, "%s_seed0_gps.csv" % n)
+        fu, gp_ = read_csv(fp), read_csv(gp)
+        need(fu, fp, ["t", "pos_err"])
+        need(gp_, gp, ["t", "raw_err", "gm_err"])
+        data.append((n, fu, gp_))
+    if not data:
+        return None
+    fig, axes = plt.subplots(len(data), 1, figsize=(9.0, 3.3 * len(data)), squeeze=False)
+    for ax, (n, fu, g) in zip(axes[:, 0], data):
+        ax.plot(g["t"], g["raw_err"], ".", color=C_RAW, ms=1.5, alpha=0.5,
+                label="raw GPS (RMS %.2f m)" % rms(g["raw_err"]))
+        ax.plot(g["t"], g["gm_err"], "-", color="0.4", lw=1.0,
+                label="its Gauss-Markov part (RMS = floor %.2f m)" % rms(g["gm_err"]))
+        ax.plot(fu["t"], fu["pos_err"], "-", color=C_UKF, lw=1.1,
+                label="fused (RMS %.2f m)" % rms(fu["pos_err"]))
+        ax.set_ylabel("position error [m]")
+        top = np.percentile(g["raw_err"][np.isfinite(g["raw_err"])], 99.5) if has_data(g["raw_err"]) else 1.0
+        ax.set_ylim(0, 1.2 * top)
+        ax.set_xlim(0, max(fu["t"][-1], g["t"][-1]))
+        ax.set_title("At sea, %s, seed 0 (all effects, %s)" % (pretty(n), sea.get("engine", "?")))
+        ax.legend(loc="upper right", ncol=3, framealpha=0.9)
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.tight_layout()
+    out = os.path.join(d, "fig_at_sea_seed0.png")
+    fig.savefig(out, dpi=DPI)
+    plt.close(fig)
+    return out
+
+
 def main(argv):
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         sys.stderr.write("usage: %s RESULTS_DIR\n" % os.path.basename(argv[0]))
@@ -601,6 +640,11 @@ def main(argv):
         print("plot_results: wrote %s/fig_trajectory.png, fig_heading.png, fig_rmse.png" % out)
     fig_summary(summary, names, root)
     print("plot_results: wrote %s" % os.path.join(root, "fig_summary.png"))
+    sea = summary.get("at_sea")
+    if isinstance(sea, dict) and sea.get("seed0_tracks"):
+        out = fig_at_sea(root, sea)
+        if out:
+            print("plot_results: wrote %s" % out)
     return 0
 
 
