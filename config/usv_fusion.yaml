@@ -71,6 +71,6 @@ timing:
   max_horizon_s: 2.0                     # state_at predicts at most this far; (0, 60]
   history_s: 1.0                         # how late a measurement may be fused at its time; (0, 5]
 ukf:
-  alpha: 1.0                             # Merwe sigma-point spread; (0, 10]
+  alpha: 1.0                             # Merwe sigma-point spread; [0.0001, 10]
   beta: 2.0                              # prior knowledge of the distribution (2: Gaussian); [0, 10]
   kappa: 0.0                             # secondary scaling; [-4, 100]

@@ -5,9 +5,12 @@
 //   - the engine accounts for every sample it was given: counters().samples() equals the samples
 //     the replay pushed;
 //   - state_at() beyond the end is finite too;
-//   - no state is emitted for a time the engine never reached: every emitted t is at most the
-//     latest time the engine accepted plus one output period (a line whose time the engine
-//     dropped -- a far jump not confirmed -- must not move the output grid).
+//   - the output grid follows replay.hpp's contract: a state is emitted for a grid time before
+//     the line being fed (the first later line proves the input up to it complete), predicted
+//     no further than timing.jump_s beyond the engine's time (a line further ahead -- a far jump
+//     the engine has not confirmed -- must not move the grid), and finish() emits nothing past
+//     the engine's time. (A rejected sentence's receive time does move the grid within jump_s:
+//     the time passed even if the content was corrupt.)
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -44,10 +47,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   constexpr double kRate = 10.0;
   Replay<FusionEngine> replay(engine, kRate);
   std::uint64_t states = 0;
-  double latest_emitted = -INFINITY, latest_engine = -INFINITY;
+  const double jump_s = engine.config().timing.jump_s;
+  double line_t = INFINITY;  // the time of the line being fed (finish(): none)
+  double last_emitted = -INFINITY;
   auto on_state = [&](const NavState& s) {
     check_state(s);
-    latest_emitted = std::max(latest_emitted, s.t);
+    FUZZ_CHECK(s.t > last_emitted);  // emitted times only increase
+    last_emitted = s.t;
+    FUZZ_CHECK(s.t < line_t);
+    FUZZ_CHECK(s.t <= engine.time() + jump_s + 1e-9);
+    if (!std::isfinite(line_t)) FUZZ_CHECK(s.t <= engine.time() + 1e-9);
     ++states;
   };
   // Replay::feed_log's loop, with the engine's time noted after every line.
@@ -55,12 +64,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   LogLine line;
   while (reader.next(line)) {
     if (line.error != LogError::none || !line.t) continue;
+    line_t = *line.t;
     replay.feed(*line.t, line.sentence, on_state);
-    if (std::isfinite(engine.time())) latest_engine = std::max(latest_engine, engine.time());
   }
+  line_t = INFINITY;
   replay.finish(on_state);
   FUZZ_CHECK(replay.counters().outputs == states);
-  if (states > 0) FUZZ_CHECK(latest_emitted <= latest_engine + 1.0 / kRate + 1e-9);
   FUZZ_CHECK(engine.counters().samples() == replay.counters().samples);
   if (engine.initialised()) check_state(engine.state_at(engine.time() + 0.5));
   return 0;

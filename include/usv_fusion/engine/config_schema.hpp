@@ -141,7 +141,9 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
   v(KeyInfo{"timing", "history_s", positive(5), "how late a measurement may be fused at its time"},
     c.timing.history_s);
   // ukf
-  v(KeyInfo{"ukf", "alpha", positive(10), "Merwe sigma-point spread"}, c.ukf.alpha);
+  // alpha from 1e-4 (Merwe's lower bound): below it N + lambda = alpha^2 (N + kappa) is lost to
+  // rounding in lambda (eq. 14's weights become infinite), and below 1e-162 alpha^2 underflows.
+  v(KeyInfo{"ukf", "alpha", closed(1e-4, 10), "Merwe sigma-point spread"}, c.ukf.alpha);
   v(KeyInfo{"ukf", "beta", closed(0, 10), "prior knowledge of the distribution (2: Gaussian)"}, c.ukf.beta);
   v(KeyInfo{"ukf", "kappa", closed(-4, 100), "secondary scaling"}, c.ukf.kappa);
 }

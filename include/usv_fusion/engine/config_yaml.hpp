@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -18,6 +19,7 @@
 #include <optional>
 #include <ostream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -161,22 +163,63 @@ inline std::string read_config_text(const std::string& path) {
   return text;
 }
 
+namespace detail {
+/// Sees where each document of a YAML stream starts, nothing else.
+struct YamlDocumentStarts : YAML::EventHandler {
+  YAML::Mark start;
+  void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// The number of documents in `text`, as YAML::LoadAll would return them. yaml-cpp 0.7's LoadAll
+/// never ends where a document starts with a stray ',' (",", "[a],"): it returns empty documents
+/// from the same place until memory runs out (a fuzz finding). Here a document that starts where
+/// the last one did is an error.
+inline std::size_t count_yaml_documents(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  YamlDocumentStarts starts;
+  std::size_t n = 0;
+  int last = -1;
+  while (parser.HandleNextDocument(starts)) {
+    if (starts.start.pos == last) {
+      const auto at = static_cast<std::size_t>(last);
+      const std::string what = at < text.size() ? "'" + std::string(1, text[at]) + "'" : "the end";
+      throw ConfigError("config: '" + name + "' is not valid YAML: " + what + " at line " +
+                        std::to_string(starts.start.line + 1) + ", column " + std::to_string(starts.start.column + 1) +
+                        " starts no document");
+    }
+    last = starts.start.pos;
+    ++n;
+  }
+  return n;
+}
+}  // namespace detail
+
 /// The configuration of the one YAML document in `text` (none: the defaults). `name` names the
 /// source in messages.
 inline EngineConfig config_from_yaml_text(const std::string& text, const std::string& name) {
-  std::vector<YAML::Node> docs;
+  std::size_t docs = 0;
+  YAML::Node doc;
   try {
-    docs = YAML::LoadAll(text);
+    docs = detail::count_yaml_documents(text, name);
+    if (docs == 1) doc = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's depth guard; its message says "bad file"
     throw ConfigError("config: '" + name + "' is not valid YAML: nested too deeply (line " +
                       std::to_string(e.mark.line + 1) + ")");
   } catch (const YAML::Exception& e) {
     throw ConfigError("config: '" + name + "' is not valid YAML: " + e.what());
   }
-  if (docs.size() > 1)
-    throw ConfigError("config: '" + name + "' holds " + std::to_string(docs.size()) +
-                      " YAML documents; a configuration is one");
-  return config_from_yaml(docs.empty() ? YAML::Node() : docs.front());
+  if (docs > 1)
+    throw ConfigError("config: '" + name + "' holds " + std::to_string(docs) + " YAML documents; a configuration is one");
+  return config_from_yaml(doc);
 }
 
 inline EngineConfig load_config_yaml(const std::string& path) { return config_from_yaml_text(read_config_text(path), path); }
