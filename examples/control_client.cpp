@@ -36,7 +36,7 @@ void on_signal(int) { g_stop.store(true); }
 double mono_s() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 int connect_to(const std::string& hostport, std::string& err) {

@@ -189,7 +189,7 @@ struct Emulator {
     const std::string tmp = stats_path + ".tmp";
     {
       std::ofstream o(tmp);
-      o << "{\"final\":" << (final ? "true" : "false") << ",\"elapsed_s\":" << (mono_ns() - started_ns) * 1e-9
+      o << "{\"final\":" << (final ? "true" : "false") << ",\"elapsed_s\":" << static_cast<double>(mono_ns() - started_ns) * 1e-9
         << ",\"records\":" << records << ",\"unknown_source\":" << unknown_source << ",\"ports\":{";
       for (std::size_t i = 0; i < ports.size(); ++i) {
         const Port& p = ports[i];

@@ -11,11 +11,15 @@
 # own process CPU time), so other work on the machine does not tilt the ratios; wall-clock
 # figures are kept in the JSON too.
 #   ./scripts/bench_all.sh [REPETITIONS]      (default 10) -> build-peers/results/bench_all.json
+#   ./scripts/bench_all.sh --peers-only [REPS] the peer comparisons and fuse_log only, without
+#                                              bench_nmea / bench_ukf / bench_engine (minutes less)
 # Builds in build-bench/ (Release); the Rust harness and a Python venv live in build-peers/.
 # Nothing fetched is kept in the tree. Needs cargo and network access to crates.io and PyPI once.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH=/usr/bin:$PATH:$HOME/.cargo/bin
+peers_only=0
+if [ "${1:-}" = "--peers-only" ]; then peers_only=1; shift; fi
 REPS=${1:-10}
 BUILD=${BUILD:-build-bench}
 PEERS=${PEERS:-build-peers}
@@ -26,7 +30,9 @@ mkdir -p "$OUT" "$PEERS/data"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUSV_FUSION_BUILD_TESTS=OFF "${launcher[@]}" >/dev/null
-ninja -C "$BUILD" -j"$JOBS" bench_nmea bench_ukf bench_engine bench_peer_decoder bench_peer_ukf make_stream fuse_log
+ours=(bench_nmea bench_ukf bench_engine)
+[ "$peers_only" -eq 0 ] || ours=()
+ninja -C "$BUILD" -j"$JOBS" "${ours[@]}" bench_peer_decoder bench_peer_ukf make_stream fuse_log
 
 echo "bench_all: writing the streams"
 "$BUILD/bench/peers/make_stream" "$PEERS/data" > "$OUT/streams.json"
@@ -45,7 +51,9 @@ echo "bench_all: Python venv (pynmea2, FilterPy 2.0.0)"
   "$PEERS/venv/bin/pip" install -q filterpy==2.0.0 pynmea2==1.19.0
 
 gb=(--benchmark_repetitions="$REPS" --benchmark_out_format=json)
-for b in bench_nmea bench_ukf bench_engine; do
+# Results of an earlier run must not pass for this one's.
+for b in bench_nmea bench_ukf bench_engine bench_peer_decoder bench_peer_ukf; do rm -f "$OUT/$b.json"; done
+for b in "${ours[@]}"; do
   echo "bench_all: $b"
   "$BUILD/bench/$b" "${gb[@]}" --benchmark_out="$OUT/$b.json" >/dev/null
 done

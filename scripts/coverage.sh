@@ -3,6 +3,7 @@
 # in its own build folder build-cov/ (gcc --coverage -O0).
 #   ./scripts/coverage.sh            configure, build, run ctest, report
 #   ./scripts/coverage.sh --report   report again from the last run's data
+#   CMAKE_ARGS=-DUSV_FUSION_STRICT=ON ./scripts/coverage.sh   extra configure arguments
 # Prints the totals for include/ + src/ and for the core (include/usv_fusion/ outside sim/ and
 # eval/), the files of the core by line coverage (worst first), and writes
 # build-cov/coverage/index.html (per line) and build-cov/coverage/summary.json.
@@ -16,7 +17,7 @@ if [ "${1:-}" != "--report" ]; then
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_COVERAGE=ON \
-    -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+    -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" ${CMAKE_ARGS:-} >/dev/null
   ninja -C "$BUILD" -j"$JOBS"
   find "$BUILD" -name '*.gcda' -delete
   ctest --test-dir "$BUILD" -j"$JOBS" --output-on-failure || echo "coverage: some tests failed (coverage still reported)"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite a second time, under AddressSanitizer + UndefinedBehaviorSanitizer
-# (issue 13), in its own build folder build-asan/. Any report aborts the test that made it.
+# (issue 13), in its own build folder build-asan/, built with warnings as errors
+# (USV_FUSION_STRICT). Any report aborts the test that made it.
 #   ./scripts/sanitize.sh            configure, build everything, run ctest
 #   ./scripts/sanitize.sh -R engine  extra arguments go to ctest
 #   TARGETS="test_log fuzz_log_inputs" ./scripts/sanitize.sh -R log   build only those targets
@@ -14,7 +15,9 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 # Debug: assertions (ours and Eigen's) stay on; the option adds -O1 -g and the sanitizers.
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON \
+# USV_FUSION_STRICT (STRICT=OFF to drop it): the project's own code builds with -Wconversion
+# -Wshadow -Werror here too, so that CI keeps warnings errors without a build of its own.
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON -DUSV_FUSION_STRICT="${STRICT:-ON}" \
   -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 t0=$(date +%s)
 # shellcheck disable=SC2086

@@ -49,7 +49,10 @@ def main():
     d, fuse_lines, pkgid = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     res = {"machine": machine(), "rust_nmea": pkgid, "ours": {}, "peers": {}, "ratios": {}}
     for prog in ("bench_nmea", "bench_ukf", "bench_engine", "bench_peer_decoder", "bench_peer_ukf"):
-        ctx, runs = gbench(os.path.join(d, prog + ".json"))
+        path = os.path.join(d, prog + ".json")
+        if prog.startswith("bench_") and not prog.startswith("bench_peer") and not os.path.exists(path):
+            continue  # bench_all.sh --peers-only
+        ctx, runs = gbench(path)
         res["ours"][prog] = {}
         for name, reps in runs.items():
             entry = {"real_time": mmm([r["real_time"] for r in reps]), "time_unit": reps[0]["time_unit"]}
@@ -123,7 +126,7 @@ def main():
     print("\nOur Google Benchmark programs (real time per iteration, min / median / max):\n")
     print("| program | benchmark | min | median | max | unit |\n|---|---|---|---|---|---|")
     for prog in ("bench_nmea", "bench_ukf", "bench_engine"):
-        for name, e in res["ours"][prog].items():
+        for name, e in res["ours"].get(prog, {}).items():
             t = e["real_time"]
             print("| %s | %s | %.4g | %.4g | %.4g | %s |" % (prog, name, t["min"], t["median"], t["max"], e["time_unit"]))
 

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string_view>
@@ -190,7 +191,7 @@ struct FusionSnapshot {
 /// generation (30 bits) that changes whenever the slot's client or subscription changes.
 inline std::uint64_t pack_subscription(StreamFormat f, double hz, std::uint32_t generation) {
   if (f == StreamFormat::off) return 0;
-  const auto mhz = static_cast<std::uint64_t>(hz * 1000.0 + 0.5) & 0xFFFFFFFFull;
+  const auto mhz = static_cast<std::uint64_t>(std::llround(hz * 1000.0)) & 0xFFFFFFFFull;
   return static_cast<std::uint64_t>(f) | (mhz << 2) | (static_cast<std::uint64_t>(generation & 0x3FFFFFFFu) << 34);
 }
 inline StreamFormat subscription_format(std::uint64_t s) { return static_cast<StreamFormat>(s & 3u); }

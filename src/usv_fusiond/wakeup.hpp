@@ -21,12 +21,12 @@ class Wakeup {
   Wakeup(const Wakeup&) = delete;
   Wakeup& operator=(const Wakeup&) = delete;
 
-  void notify() {
+  void notify() {  // NOLINT(readability-make-member-function-const): writes to the eventfd
     const std::uint64_t one = 1;
     [[maybe_unused]] const ssize_t n = ::write(fd_, &one, sizeof one);
   }
   /// Clears pending notifications (call before draining the queue).
-  void drain() {
+  void drain() {  // NOLINT(readability-make-member-function-const): reads the eventfd
     std::uint64_t v;
     [[maybe_unused]] const ssize_t n = ::read(fd_, &v, sizeof v);
   }

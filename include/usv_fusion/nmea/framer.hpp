@@ -38,7 +38,7 @@ inline constexpr int kByteBody = 0, kByteStart = 1, kByteEol = 2, kByteBad = 3;
 constexpr std::array<std::uint8_t, 256> make_framer_classes() {
   std::array<std::uint8_t, 256> t{};
   for (int c = 0; c < 256; ++c)
-    t[static_cast<std::size_t>(c)] = (c >= 0x20 && c <= 0x7E) ? kByteBody : kByteBad;
+    t[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>((c >= 0x20 && c <= 0x7E) ? kByteBody : kByteBad);
   t['$'] = t['!'] = kByteStart;
   t['\r'] = t['\n'] = kByteEol;
   return t;

@@ -190,7 +190,7 @@ struct GgaData {
 };
 
 inline std::string_view write_gga(SentenceWriter& w, const GgaData& d) {
-  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'G', 'G', 'A', 0};
+  char addr[6] = {!d.talker.empty() ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'G', 'G', 'A', 0};
   w.begin(std::string_view(addr, 5)).utc_time(d.utc_s, 2);
   if (d.has_fix) w.latitude(d.lat_deg, d.minute_decimals).longitude(d.lon_deg, d.minute_decimals);
   else w.empty(4);
@@ -218,7 +218,7 @@ struct RmcData {
 inline constexpr double kKnotsPerMps = 3600.0 / 1852.0;
 
 inline std::string_view write_rmc(SentenceWriter& w, const RmcData& d) {
-  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'R', 'M', 'C', 0};
+  char addr[6] = {!d.talker.empty() ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'R', 'M', 'C', 0};
   w.begin(std::string_view(addr, 5)).utc_time(d.utc_s, 2).character(d.valid ? 'A' : 'V');
   if (d.valid) {
     w.latitude(d.lat_deg, d.minute_decimals).longitude(d.lon_deg, d.minute_decimals)
@@ -240,7 +240,7 @@ struct GstData {
 };
 
 inline std::string_view write_gst(SentenceWriter& w, const GstData& d) {
-  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'G', 'S', 'T', 0};
+  char addr[6] = {!d.talker.empty() ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'G', 'S', 'T', 0};
   return w.begin(std::string_view(addr, 5)).utc_time(d.utc_s, 2).fixed(d.rms_m, 2).fixed(d.std_major_m, 2)
       .fixed(d.std_minor_m, 2).fixed(d.orient_deg, 1).fixed(d.std_lat_m, 2).fixed(d.std_lon_m, 2).fixed(d.std_alt_m, 2)
       .finish();
@@ -255,7 +255,7 @@ struct HdgData {
 };
 
 inline std::string_view write_hdg(SentenceWriter& w, const HdgData& d) {
-  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'H', d.talker.size() > 1 ? d.talker[1] : 'C', 'H', 'D', 'G', 0};
+  char addr[6] = {!d.talker.empty() ? d.talker[0] : 'H', d.talker.size() > 1 ? d.talker[1] : 'C', 'H', 'D', 'G', 0};
   return w.begin(std::string_view(addr, 5)).fixed(d.heading_mag_deg, 1)
       .fixed(std::abs(d.deviation_deg), 1).character(d.deviation_deg < 0.0 ? 'W' : 'E')
       .fixed(std::abs(d.variation_deg), 1).character(d.variation_deg < 0.0 ? 'W' : 'E')
@@ -288,7 +288,7 @@ struct HdtData {
 };
 
 inline std::string_view write_hdt(SentenceWriter& w, const HdtData& d) {
-  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'H', d.talker.size() > 1 ? d.talker[1] : 'E', 'H', 'D', 'T', 0};
+  char addr[6] = {!d.talker.empty() ? d.talker[0] : 'H', d.talker.size() > 1 ? d.talker[1] : 'E', 'H', 'D', 'T', 0};
   return w.begin(std::string_view(addr, 5)).fixed(d.heading_true_deg, d.decimals).character('T').finish();
 }
 
@@ -302,7 +302,7 @@ struct VtgData {
 };
 
 inline std::string_view write_vtg(SentenceWriter& w, const VtgData& d) {
-  char addr[6] = {d.talker.size() > 0 ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'V', 'T', 'G', 0};
+  char addr[6] = {!d.talker.empty() ? d.talker[0] : 'G', d.talker.size() > 1 ? d.talker[1] : 'P', 'V', 'T', 'G', 0};
   return w.begin(std::string_view(addr, 5)).fixed(d.cog_true_deg, 2).character('T').empty().character('M')
       .fixed(d.sog_mps * kKnotsPerMps, 3).character('N').fixed(d.sog_mps * 3.6, 3).character('K')
       .character(d.mode).finish();

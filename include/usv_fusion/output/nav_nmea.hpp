@@ -75,7 +75,7 @@ inline double round_wrap_360(double deg, int decimals) {
   return r;
 }
 inline std::string_view address(char (&buf)[6], std::string_view talker, const char* type) {
-  buf[0] = talker.size() > 0 ? talker[0] : 'I';
+  buf[0] = !talker.empty() ? talker[0] : 'I';
   buf[1] = talker.size() > 1 ? talker[1] : 'N';
   buf[2] = type[0];
   buf[3] = type[1];

@@ -92,8 +92,9 @@ int main(int argc, char** argv) {
         }
       }
     }
-    std::printf("%4d  %10.3f  %14.3f  %16.3f  %12.4f  %12.2f  %13.2f\n", seed, std::sqrt(sp / n), std::sqrt(raw / nraw),
-                rad2deg(std::sqrt(sh / n)), std::sqrt(sv / n), np / n, nt / n);
+    const double dn = static_cast<double>(n), dnraw = static_cast<double>(nraw);
+    std::printf("%4d  %10.3f  %14.3f  %16.3f  %12.4f  %12.2f  %13.2f\n", seed, std::sqrt(sp / dn), std::sqrt(raw / dnraw),
+                rad2deg(std::sqrt(sh / dn)), std::sqrt(sv / dn), np / dn, nt / dn);
   }
   return 0;
 }
