@@ -249,7 +249,7 @@ class TcpSource final : public ByteSource {
   void connect() {
     if (stopping_) return;
     resolver_.async_resolve(spec_.endpoint.host, std::to_string(spec_.endpoint.port),
-                            [this](const boost::system::error_code& ec, asio::ip::tcp::resolver::results_type results) {
+                            [this](const boost::system::error_code& ec, const asio::ip::tcp::resolver::results_type& results) {
                               if (stopping_) return;
                               if (ec) return fail("resolve " + name() + ": " + ec.message());
                               asio::async_connect(socket_, results,
@@ -413,7 +413,7 @@ struct ChannelHolder : ByteSource {
   void stop() override { source->stop(); }
 };
 
-Acquisition::Acquisition(Pipeline& pipe, std::vector<DeviceConfig> devices, ReconnectPolicy policy) : pipe_(pipe) {
+Acquisition::Acquisition(Pipeline& pipe, const std::vector<DeviceConfig>& devices, ReconnectPolicy policy) : pipe_(pipe) {
   for (const auto& d : devices) {
     auto h = std::make_unique<ChannelHolder>();
     h->channel = std::make_unique<DeviceChannel>(pipe_, d.role);

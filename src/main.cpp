@@ -12,7 +12,7 @@
 #include <boost/asio/ip/tcp.hpp>
 
 #include <pthread.h>
-#include <signal.h>
+#include <signal.h>  // NOLINT(modernize-deprecated-headers): sigaction and sigset_t are POSIX, not <csignal>
 #include <sys/stat.h>
 #include <unistd.h>
 

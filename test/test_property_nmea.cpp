@@ -154,8 +154,9 @@ TEST(PropertyNmea, RmcRoundTrip) {
     SampleDecoder dec;
     const DecodeResult r = dec.decode(line, 1.0);
     ASSERT_EQ(r.error, Error::none) << line;
-    const bool measured = d.mode == 'A' || d.mode == 'D' || d.mode == 'P' || d.mode == 'R' || d.mode == 'F';
-    EXPECT_EQ(r.count, d.valid && measured ? 2 : 1) << line;
+    // A valid RMC gives its fix and its velocity whatever the FAA mode (the velocity carries the
+    // mode as its quality; the engine counts a non-measurement, velocity_not_measured).
+    EXPECT_EQ(r.count, d.valid ? 2 : 1) << line;
   });
 }
 

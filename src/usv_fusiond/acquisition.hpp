@@ -28,7 +28,7 @@ class ByteSource;
 
 class Acquisition {
  public:
-  Acquisition(Pipeline& pipe, std::vector<DeviceConfig> devices, ReconnectPolicy policy);
+  Acquisition(Pipeline& pipe, const std::vector<DeviceConfig>& devices, ReconnectPolicy policy);
   ~Acquisition();
 
   /// Runs the task's event loop in the calling thread until stop().

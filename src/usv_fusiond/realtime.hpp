@@ -47,7 +47,7 @@ class TaskThread {
   TaskThread& operator=(const TaskThread&) = delete;
   ~TaskThread() { join(); }
 
-  void start(const char* name, std::function<void()> body, std::size_t stack_bytes = 512 * 1024) {
+  void start(const char* name, std::function<void()> body, std::size_t stack_bytes = std::size_t{512} * 1024) {
     body_ = std::make_unique<std::function<void()>>(std::move(body));
     pthread_attr_t attr;
     pthread_attr_init(&attr);
