@@ -26,10 +26,10 @@ mkdir -p "$BUILD/coverage"
 common=(--root "$root" --object-directory "$BUILD" --exclude-unreachable-branches --exclude-throw-branches
         --exclude-lines-by-pattern '.*(assert|ADD_FAILURE|std::abort)\(.*')
 echo "coverage: include/ and src/"
-gcovr "${common[@]}" --filter "$root/include/" --filter "$root/src/" --txt-summary --print-summary \
+# (gcovr 5.2, Debian bookworm: --print-summary, no --txt-summary)
+gcovr "${common[@]}" --filter "$root/include/" --filter "$root/src/" --print-summary \
   --html-details "$BUILD/coverage/index.html" --json-summary-pretty --json-summary "$BUILD/coverage/summary.json" \
-  --txt "$BUILD/coverage/all.txt" >/dev/null
-tail -n 4 "$BUILD/coverage/all.txt" | head -n 3
+  --txt "$BUILD/coverage/all.txt" | grep -E '^(lines|branches):'
 gcovr "${common[@]}" --filter "$root/include/" --filter "$root/src/" --branches --txt "$BUILD/coverage/branches.txt" >/dev/null
 echo "coverage: branches (include/ and src/): $(tail -n 2 "$BUILD/coverage/branches.txt" | head -n 1)"
 echo "coverage: core, include/usv_fusion/ outside sim/ and eval/"
