@@ -154,8 +154,8 @@ TEST(PropertyNmea, RmcRoundTrip) {
     SampleDecoder dec;
     const DecodeResult r = dec.decode(line, 1.0);
     ASSERT_EQ(r.error, Error::none) << line;
-    // A valid RMC gives a fix and a velocity whatever its mode: the decoder passes the FAA mode on
-    // as the samples' quality and the engine refuses non-measurements (counted there).
+    // A valid RMC gives its fix and its velocity whatever the FAA mode (the velocity carries the
+    // mode as its quality; the engine counts a non-measurement, velocity_not_measured).
     EXPECT_EQ(r.count, d.valid ? 2 : 1) << line;
   });
 }
