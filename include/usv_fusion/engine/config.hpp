@@ -101,6 +101,7 @@ struct UkfConfig {
   double alpha = 1.0;   // Merwe scaled sigma points; alpha 1, kappa 0: lambda = 0, no negative weights (filter/sigma_points.hpp)
   double beta = 2.0;
   double kappa = 0.0;
+  int covariance_interval = 1;  // IMU predicts per factorisation of P (filter/ukf.hpp, covariance interval)
 };
 
 struct EngineConfig {

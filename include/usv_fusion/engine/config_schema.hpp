@@ -144,6 +144,8 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
   v(KeyInfo{"ukf", "alpha", positive(10), "Merwe sigma-point spread"}, c.ukf.alpha);
   v(KeyInfo{"ukf", "beta", closed(0, 10), "prior knowledge of the distribution (2: Gaussian)"}, c.ukf.beta);
   v(KeyInfo{"ukf", "kappa", closed(-4, 100), "secondary scaling"}, c.ukf.kappa);
+  v(KeyInfo{"ukf", "covariance_interval", closed(1, 50), "predicts per factorisation of P (1: every predict)"},
+    c.ukf.covariance_interval);
 }
 
 /// The section names, in file order.

@@ -52,7 +52,7 @@ template <template <class> class F, class M> struct filter_model<F<M>> {
 };
 template <class Filter> Filter make_filter(const EngineConfig& c) {
   if constexpr (std::is_constructible_v<Filter, UkfParams<double>>) {
-    return Filter(UkfParams<double>{c.ukf.alpha, c.ukf.beta, c.ukf.kappa});
+    return Filter(UkfParams<double>{c.ukf.alpha, c.ukf.beta, c.ukf.kappa, c.ukf.covariance_interval});
   } else {
     return Filter();
   }

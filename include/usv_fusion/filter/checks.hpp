@@ -2,6 +2,8 @@
 // Small numeric helpers shared by Ukf and Ekf (internal).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "usv_fusion/filter/status.hpp"
@@ -18,22 +20,39 @@ template <class Mat> inline void symmetrise(Mat& A) {
     }
 }
 
-/// Lower Cholesky factor of a finite SPD matrix; false when A is non-finite or not PD.
-/// (Eigen's LLT lets NaN pivots through, hence the finiteness check first.)
+/// Lower Cholesky factor of a finite SPD matrix (its lower triangle is read); false when A is
+/// non-finite or not PD. Fixed size, no Eigen LLT (whose 10x10 runs through dynamic-size kernels,
+/// and lets NaN pivots through): every pivot must be in (0, inf), which a NaN or inf anywhere in
+/// the lower triangle cannot pass (it reaches the pivot of its row), so this is also the finiteness
+/// check (test_perf_equivalence.cpp). Left-looking, column by column.
 template <class Mat> inline bool cholesky_lower(const Mat& A, Mat& L) {
-  if (!A.allFinite()) return false;
-  Eigen::LLT<Mat> llt(A);
-  if (llt.info() != Eigen::Success) return false;
-  L = llt.matrixL();
-  return L.allFinite() && (L.diagonal().array() > 0).all();
+  using Scalar = typename Mat::Scalar;
+  constexpr int N = Mat::RowsAtCompileTime;
+  static_assert(N > 0 && N == Mat::ColsAtCompileTime, "cholesky_lower: a fixed-size square matrix");
+  L.setZero();
+  for (int j = 0; j < N; ++j) {
+    Scalar d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    if (!(d > Scalar(0) && d < std::numeric_limits<Scalar>::infinity())) return false;
+    const Scalar ljj = std::sqrt(d);
+    L(j, j) = ljj;
+    for (int i = j + 1; i < N; ++i) {
+      Scalar s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
+      L(i, j) = s / ljj;
+    }
+  }
+  return true;
 }
 
 /// The check before a filter takes (x, P): P is symmetrised in place; fault_non_finite when x or P
 /// holds NaN/inf, fault_not_pd when P is not positive definite, else ok with L its lower factor.
+/// The factorisation is the check; P is scanned for NaN/inf only when it fails.
 template <class Vec, class Mat> inline FilterStatus check_state(const Vec& x, Mat& P, Mat& L) {
   symmetrise(P);
-  if (!x.allFinite() || !P.allFinite()) return FilterStatus::fault_non_finite;
-  return cholesky_lower(P, L) ? FilterStatus::ok : FilterStatus::fault_not_pd;
+  if (!x.allFinite()) return FilterStatus::fault_non_finite;
+  if (cholesky_lower(P, L)) return FilterStatus::ok;
+  return P.allFinite() ? FilterStatus::fault_not_pd : FilterStatus::fault_non_finite;
 }
 
 /// Meas::kLinear == true when the model declares it (then Meas::H() exists).

@@ -22,6 +22,7 @@ template <typename Scalar> struct UkfParams {
   Scalar alpha = Scalar(1);
   Scalar beta = Scalar(2);
   Scalar kappa = Scalar(0);
+  int covariance_interval = 1;  // predicts per factorisation of P (filter/ukf.hpp); 1: every predict
 };
 
 /// Weights of the 2N+1 sigma points (eqs. 12-14) and the spread gamma = sqrt(N + lambda).

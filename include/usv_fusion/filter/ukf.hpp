@@ -11,12 +11,23 @@
 //        other n - k states only (the "marginalised" UKF): the head's mean and covariance are those
 //        of an (n - k)-state UKF, the tail's are exact, and the head-tail covariance is carried by
 //        the head's statistical linearisation A = C P_hh^-1. Cost: an (n - k)-state predict.
+//        Optional kSigmaPairs with f_sigma_set<K>(Y, u, dt): f of a whole sigma set at once (one
+//        sin/cos per pair, models/usv_model.hpp); optional carry_noise(Q, u, dt) (see below).
 // Meas:  kDim, State, Vector, Cov, h(x), residual(a,b), add(z,dz); optional kLinear + H().
+//
+// Covariance interval (UkfParams::covariance_interval N, default 1 = the paper's UKF): the sigma
+// points drawn at a factorisation of P are carried through up to N predicts (the state is their
+// weighted mean after every predict); P is formed from them (plus the carried process noise) and
+// factored at the N-th predict, before an update, and on covariance(). A fault then returns the
+// filter to the state of the last factorisation. N > 1 skips the resampling between, the cost
+// that dominates a high-rate IMU (docs: bench_fuse_log, test_perf_equivalence.cpp).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include "usv_fusion/filter/checks.hpp"
 #include "usv_fusion/filter/innovation.hpp"
@@ -29,6 +40,19 @@ namespace detail {
 template <class Model, class = void> struct linear_tail : std::integral_constant<int, 0> {};
 template <class Model>
 struct linear_tail<Model, std::void_t<decltype(Model::kLinearTail)>> : std::integral_constant<int, Model::kLinearTail> {};
+/// Model::kSigmaPairs == true: the model propagates a whole set of sigma points at once
+/// (Model::f_sigma_pairs<K>(x, d, u, dt, Y), equal to f per point; models/usv_model.hpp).
+template <class Model, class = void> struct has_sigma_pairs : std::false_type {};
+template <class Model>
+struct has_sigma_pairs<Model, std::enable_if_t<Model::kSigmaPairs>> : std::true_type {};
+/// Model::carry_noise(Q, u, dt): Q <- F Q F' for the model's linear part F of one step, for the process
+/// noise carried between factorisations (without it the carried noise is the plain sum).
+template <class Model, class = void> struct has_noise_carry : std::false_type {};
+template <class Model>
+struct has_noise_carry<Model, std::void_t<decltype(Model::carry_noise(std::declval<typename Model::StateCov&>(),
+                                                                       std::declval<const typename Model::Input&>(),
+                                                                       std::declval<typename Model::Scalar>()))>>
+    : std::true_type {};
 }  // namespace detail
 
 template <class Model> class Ukf {
@@ -49,9 +73,38 @@ template <class Model> class Ukf {
   /// Throws std::invalid_argument for invalid parameters (see MerweWeights::make).
   explicit Ukf(Params params = {})
       : params_(params), w_(Weights::make(params)), wh_(HeadWeights::make(params)) {
+    if (!(params.covariance_interval >= 1)) throw std::invalid_argument("UkfParams: covariance_interval must be >= 1");
     x_.setZero();
+    x0_.setZero();
     P_.setIdentity();
     L_.setIdentity();
+    Y_.setZero();
+    Qacc_.setZero();
+    phi_acc_.setOnes();
+  }
+
+  Ukf(const Ukf&) = default;
+  /// A copy (the engine's history snapshots one per IMU sample): the weights only when the
+  /// parameters differ, the carried sigma points only when predicts are pending.
+  Ukf& operator=(const Ukf& o) {
+    if (this == &o) return *this;
+    if (!same_params(params_, o.params_)) {
+      params_ = o.params_;
+      w_ = o.w_;
+      wh_ = o.wh_;
+    }
+    x_ = o.x_;
+    P_ = o.P_;
+    L_ = o.L_;
+    factor_ok_ = o.factor_ok_;
+    pending_ = o.pending_;
+    if (pending_ > 0) {
+      Y_ = o.Y_;
+      Qacc_ = o.Qacc_;
+      phi_acc_ = o.phi_acc_;
+      x0_ = o.x0_;
+    }
+    return *this;
   }
 
   /// Set the state. P is symmetrised; returns fault_not_pd / fault_non_finite (and then
@@ -59,13 +112,23 @@ template <class Model> class Ukf {
   FilterStatus reset(const State& x, const StateCov& P) {
     x_ = x;
     P_ = P;
+    pending_ = 0;
     const FilterStatus st = detail::check_state(x_, P_, L_);
     factor_ok_ = st == FilterStatus::ok;
     return st;
   }
 
   const State& state() const { return x_; }
-  const StateCov& covariance() const { return P_; }
+  /// P (formed from the carried sigma points when predicts are pending; see the file comment).
+  StateCov covariance() const {
+    if (pending_ == 0) return P_;
+    StateCov P;
+    form_covariance(P);
+    detail::symmetrise(P);
+    return P;
+  }
+  /// Predicts since the last factorisation of P (0 .. covariance_interval - 1).
+  int pending_predicts() const { return pending_; }
   const Params& params() const { return params_; }
   const Weights& weights() const { return w_; }
 
@@ -74,17 +137,22 @@ template <class Model> class Ukf {
     if (!std::isfinite(dt) || !Q.allFinite() || !Model::input_finite(u)) return FilterStatus::fault_non_finite;
     if (dt < Scalar(0)) return FilterStatus::bad_input;
     if (!factor_ok_) return FilterStatus::fault_not_pd;
-    if constexpr (kTail > 0) return predict_marginal(dt, u, Q);
-    SigmaMatrix X;
-    merwe_sigma_points<Model>(x_, L_, w_.gamma, X);                // eqs. 6-8
-    for (int i = 0; i < kNumSigmas; ++i) X.col(i) = Model::f(State(X.col(i)), u, dt);  // eq. 9
-    const State m = sigma_mean<Model>(X, w_.wm);                    // eq. 10
-    StateCov P = Q;                                                 // eq. 11
-    for (int i = 0; i < kNumSigmas; ++i) {
-      const State d = Model::residual(State(X.col(i)), m);
-      P.noalias() += w_.wc[i] * (d * d.transpose());
+    if (pending_ == 0) {  // eqs. 6-8: draw from the factorised P
+      x0_ = x_;
+      draw_sigma_points();
+      Qacc_ = Q;
+      if constexpr (kTail > 0) phi_acc_ = Model::tail_transition(u, dt);
+    } else {  // carry the noise of the predicts since the factorisation through this step
+      if constexpr (detail::has_noise_carry<Model>::value) Model::carry_noise(Qacc_, u, dt);
+      Qacc_ += Q;
+      if constexpr (kTail > 0) phi_acc_ = phi_acc_.cwiseProduct(Model::tail_transition(u, dt));
     }
-    return commit(m, P);
+    propagate_sigma_set(dt, u);                         // eq. 9
+    ++pending_;
+    const State m = sigma_mean<Model>(Y_, wh_.wm);      // eq. 10
+    if (!m.allFinite()) return abandon(FilterStatus::fault_non_finite);
+    x_ = m;
+    return pending_ >= params_.covariance_interval ? settle() : FilterStatus::ok;  // eq. 11
   }
 
   /// Measurement update (eqs. 15-24) with the exact linear fast path when Meas::kLinear,
@@ -111,6 +179,7 @@ template <class Model> class Ukf {
     UpdateResult<Scalar, M> res;
     if (!detail::update_inputs_finite(z, R, gate_nis)) return res;  // fault_non_finite
     if (!factor_ok_) return fail(res, FilterStatus::fault_not_pd);
+    if (const FilterStatus st = settle(); st != FilterStatus::ok) return fail(res, st);
     SigmaMatrix X;
     merwe_sigma_points<Model>(x_, L_, w_.gamma, X);                 // eqs. 15-17
     Eigen::Matrix<Scalar, M, kNumSigmas> Y;
@@ -138,6 +207,7 @@ template <class Model> class Ukf {
     UpdateResult<Scalar, M> res;
     if (!detail::update_inputs_finite(z, R, gate_nis)) return res;  // fault_non_finite
     if (!factor_ok_) return fail(res, FilterStatus::fault_not_pd);
+    if (const FilterStatus st = settle(); st != FilterStatus::ok) return fail(res, st);
     const Eigen::Matrix<Scalar, M, kN> H = Meas::H();
     const typename Meas::Vector mu = Meas::h(x_);
     const Eigen::Matrix<Scalar, kN, M> C = P_ * H.transpose();
@@ -146,48 +216,84 @@ template <class Model> class Ukf {
   }
 
  private:
-  /// predict() with a linear tail (see the file comment): eqs. 6-11 on the head's sigma points.
-  FilterStatus predict_marginal(Scalar dt, const Input& u, const StateCov& Q) {
-    constexpr int S = 2 * kHead + 1;
-    Eigen::Matrix<Scalar, kN, S> X;
-    X.col(0) = x_;
-    for (int k = 0; k < kHead; ++k) {  // eqs. 6-8: the head's factor is the top-left block of L
+  static constexpr int kSet = 2 * kHead + 1;  // sigma points of predict (of the head states)
+  using SetMatrix = Eigen::Matrix<Scalar, kN, kSet>;
+  using TailVector = Eigen::Matrix<Scalar, (kTail > 0 ? kTail : 1), 1>;
+
+  /// Y_ = x_, x_ (+) gamma L_k, x_ (+) -gamma L_k over the head states (eqs. 6-8; the head's factor
+  /// is the top-left block of L_).
+  void draw_sigma_points() {
+    Y_.col(0) = x_;
+    for (int k = 0; k < kHead; ++k) {
       State d = State::Zero();
       d.template head<kHead>() = wh_.gamma * L_.template block<kHead, kHead>(0, 0).col(k);
-      X.col(1 + k) = Model::add(x_, d);
-      X.col(1 + kHead + k) = Model::add(x_, -d);
+      Y_.col(1 + k) = Model::add(x_, d);
+      Y_.col(1 + kHead + k) = Model::add(x_, -d);
     }
-    for (int i = 0; i < S; ++i) X.col(i) = Model::f(State(X.col(i)), u, dt);  // eq. 9
-    const State m = sigma_mean<Model>(X, wh_.wm);                             // eq. 10
-    using HeadCov = Eigen::Matrix<Scalar, kHead, kHead>;
-    HeadCov Phh = Q.template topLeftCorner<kHead, kHead>();                   // eq. 11, head block
-    Eigen::Matrix<Scalar, kHead, kHead> D;  // columns wc gamma (Y+ - Y-): C = D L_hh', A = C P_hh^-1 = D L_hh^-1
-    for (int i = 0; i < S; ++i) {
-      const auto d = Model::residual(State(X.col(i)), m).template head<kHead>().eval();
-      Phh.noalias() += wh_.wc[i] * (d * d.transpose());
+  }
+
+  /// Y_ <- f(Y_) column by column (eq. 9), or by the model's whole-set f_sigma_set.
+  void propagate_sigma_set(Scalar dt, const Input& u) {
+    if constexpr (detail::has_sigma_pairs<Model>::value) {
+      Model::template f_sigma_set<kHead>(Y_, u, dt);
+    } else {
+      for (int i = 0; i < kSet; ++i) Y_.col(i) = Model::f(State(Y_.col(i)), u, dt);
     }
-    // Each point's residual from the mean, not the pair's own difference: with a heading spread over
-    // pi the pair's difference wraps (and flips A's sign), their residuals from m do not.
-    for (int k = 0; k < kHead; ++k)
-      D.col(k) = wh_.wc[1 + k] * wh_.gamma *
-                 (Model::residual(State(X.col(1 + k)), m) - Model::residual(State(X.col(1 + kHead + k)), m))
-                     .template head<kHead>();
-    // Head-tail block: A P_ht Phi' = D (L_hh^-1 P_ht) Phi', by forward substitution (small, fixed size).
-    Eigen::Matrix<Scalar, kHead, kTail> W = P_.template topRightCorner<kHead, kTail>();
-    for (int r = 0; r < kHead; ++r) {
-      for (int c = 0; c < r; ++c) W.row(r) -= L_(r, c) * W.row(c);
-      W.row(r) /= L_(r, r);
+  }
+
+  /// P from the carried sigma points (eq. 11): the head block sum_i wc_i r_i r_i' + Q as one
+  /// fixed-size product (R diag(wc)) R', r_i = the head of Y_i (-) x_; with a linear tail, the tail
+  /// exact and the head-tail block by the statistical linearisation A = D L_hh^-1 (see the file comment).
+  void form_covariance(StateCov& P) const {
+    // Stored transposed (point by row): the sums over the points run down contiguous columns.
+    Eigen::Matrix<Scalar, kSet, kHead> Rt;
+    for (int i = 0; i < kSet; ++i) Rt.row(i) = Model::residual(State(Y_.col(i)), x_).template head<kHead>().transpose();
+    const Eigen::Matrix<Scalar, kSet, kHead> Rwt = wh_.wc.asDiagonal() * Rt;
+    Eigen::Matrix<Scalar, kHead, kHead> Phh = Qacc_.template topLeftCorner<kHead, kHead>();
+    for (int c = 0; c < kHead; ++c) {  // lower triangle, mirrored: symmetric by construction
+      Phh(c, c) += Rwt.col(c).dot(Rt.col(c));
+      for (int r = c + 1; r < kHead; ++r) Phh(c, r) = Phh(r, c) += Rwt.col(r).dot(Rt.col(c));
     }
-    const auto phi = Model::tail_transition(u, dt);  // diagonal of Phi
-    StateCov P;
     P.template topLeftCorner<kHead, kHead>() = Phh;
-    P.template topRightCorner<kHead, kTail>() =
-        (D * W) * phi.asDiagonal() + Q.template topRightCorner<kHead, kTail>();
-    P.template bottomLeftCorner<kTail, kHead>() = P.template topRightCorner<kHead, kTail>().transpose();
-    P.template bottomRightCorner<kTail, kTail>() =
-        phi.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi.asDiagonal() +
-        Q.template bottomRightCorner<kTail, kTail>();
-    return commit(m, P);
+    if constexpr (kTail > 0) {
+      // D: columns wc gamma (Y+ - Y-), C = D L_hh', A = C P_hh^-1 = D L_hh^-1. Each point's residual
+      // from the mean, not the pair's own difference: with a heading spread over pi the pair's
+      // difference wraps (and flips A's sign), their residuals from the mean do not.
+      const Eigen::Matrix<Scalar, kHead, kHead> D =
+          wh_.gamma * (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
+      // Head-tail block: A P_ht Phi' = D (L_hh^-1 P_ht) Phi', by forward substitution (small, fixed size).
+      Eigen::Matrix<Scalar, kHead, kTail> W = P_.template topRightCorner<kHead, kTail>();
+      for (int r = 0; r < kHead; ++r) {
+        for (int c = 0; c < r; ++c) W.row(r) -= L_(r, c) * W.row(c);
+        W.row(r) /= L_(r, r);
+      }
+      P.template topRightCorner<kHead, kTail>().noalias() = D.lazyProduct(W) * phi_acc_.asDiagonal();
+      P.template topRightCorner<kHead, kTail>() += Qacc_.template topRightCorner<kHead, kTail>();
+      P.template bottomLeftCorner<kTail, kHead>() = P.template topRightCorner<kHead, kTail>().transpose();
+      P.template bottomRightCorner<kTail, kTail>() =
+          phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal() +
+          Qacc_.template bottomRightCorner<kTail, kTail>();
+    }
+  }
+
+  /// The pending predicts' P formed and factored (commit); on a fault, back to the last factorisation.
+  FilterStatus settle() {
+    if (pending_ == 0) return FilterStatus::ok;
+    StateCov P;
+    form_covariance(P);
+    const FilterStatus st = commit(x_, P);
+    if (st != FilterStatus::ok) return abandon(st);
+    pending_ = 0;
+    return FilterStatus::ok;
+  }
+  FilterStatus abandon(FilterStatus st) {
+    x_ = x0_;
+    pending_ = 0;
+    return st;
+  }
+
+  static bool same_params(const Params& a, const Params& b) {
+    return a.alpha == b.alpha && a.beta == b.beta && a.kappa == b.kappa && a.covariance_interval == b.covariance_interval;
   }
 
   template <class Meas> static constexpr void check_meas() {
@@ -207,13 +313,14 @@ template <class Model> class Ukf {
     // K = C S^-1 (eq. 22), computed as (S^-1 C')'.
     const Eigen::Matrix<Scalar, kN, Meas::kDim> K = llt.solve(C.transpose()).transpose();
     const State m = Model::add(x_, K * res.innovation);            // eq. 23
-    const StateCov P = P_ - K * S * K.transpose();                  // eq. 24
+    StateCov P = P_ - K * S * K.transpose();                        // eq. 24
     res.status = commit(m, P);
     return res;
   }
 
-  // Store (m, P) if P is finite and SPD after symmetrisation; keep its factor for the next step.
-  FilterStatus commit(const State& m, StateCov P) {
+  // Store (m, P) if P is finite and SPD after symmetrisation; keep its factor for the next step
+  // (the factorisation is the check: detail::check_state).
+  FilterStatus commit(const State& m, StateCov& P) {
     StateCov L;
     if (const FilterStatus st = detail::check_state(m, P, L); st != FilterStatus::ok) return st;
     x_ = m;
@@ -229,6 +336,13 @@ template <class Model> class Ukf {
   StateCov P_;
   StateCov L_;  // lower Cholesky factor of P_, valid when factor_ok_
   bool factor_ok_ = true;
+  // Carried between factorisations (pending_ > 0): the propagated sigma points, the process noise,
+  // the tail's transition, and the state at the factorisation (restored on a fault).
+  int pending_ = 0;
+  SetMatrix Y_;
+  StateCov Qacc_;
+  TailVector phi_acc_;
+  State x0_;
 };
 
 }  // namespace usv_fusion

@@ -19,6 +19,7 @@ template <typename Scalar_> struct UsvBiasModel {
   static constexpr int kStateDim = 8;
   static constexpr bool kHasImuBias = true;
   static constexpr bool kHasGpsError = false;
+  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
@@ -38,6 +39,25 @@ template <typename Scalar_> struct UsvBiasModel {
     Base::step_into(x, corrected(x, u), dt, y);
     return y;
   }
+
+  /// For usv_sigma_pairs (models/usv_model.hpp): theta_mid of f and f with its
+  /// cos/sin. The same for any state that starts with this layout (UsvGpsErrorModel).
+  template <class V> static Scalar mid_heading_head(const V& x, const Input& u, Scalar dt) {
+    return x[THETA] + Scalar(0.5) * corrected_head(x, u).yaw_rate * dt;
+  }
+  template <class V> static void f_rotated_head(const V& x, const Input& u, Scalar dt, Scalar c, Scalar s, V& y) {
+    const Input uc = corrected_head(x, u);
+    y = x;
+    Base::step_rotated(x, uc, dt, MidpointRotation<Scalar>(c, s, uc), y);
+  }
+  static Scalar mid_heading(const State& x, const Input& u, Scalar dt) { return mid_heading_head(x, u, dt); }
+  static void f_rotated(const State& x, const Input& u, Scalar dt, Scalar c, Scalar s, State& y) {
+    f_rotated_head(x, u, dt, c, s, y);
+  }
+  template <int K> static void f_sigma_set(Eigen::Matrix<Scalar, kStateDim, 2 * K + 1>& Y, const Input& u, Scalar dt) {
+    usv_sigma_pairs<UsvBiasModel, K>(Y, u, dt);
+  }
+  static void carry_noise(StateCov& Q, const Input&, Scalar dt) { carry_cv_noise(Q, dt); }
 
   /// UsvModel's Q for the kinematics plus random-walk PSDs for the biases.
   static StateCov process_noise(Scalar dt, Scalar accel_psd, Scalar yaw_rate_psd, Scalar accel_bias_psd,

@@ -21,6 +21,7 @@ template <typename Scalar_> struct UsvGpsErrorModel {
   static constexpr int kStateDim = 10;
   static constexpr bool kHasImuBias = true;
   static constexpr bool kHasGpsError = true;
+  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
   static constexpr int kLinearTail = 2;  // ge, gn: linear, and in f of no other state (filter/ukf.hpp)
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7, GE = 8, GN = 9 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
@@ -34,6 +35,25 @@ template <typename Scalar_> struct UsvGpsErrorModel {
     y[GE] = u.gps_error_decay * x[GE];
     y[GN] = u.gps_error_decay * x[GN];
     return y;
+  }
+
+  /// For usv_sigma_pairs (models/usv_model.hpp): f() with the cos/sin of its midpoint heading given.
+  static Scalar mid_heading(const State& x, const Input& u, Scalar dt) { return Kinematic::mid_heading_head(x, u, dt); }
+  static void f_rotated(const State& x, const Input& u, Scalar dt, Scalar c, Scalar s, State& y) {
+    Kinematic::f_rotated_head(x, u, dt, c, s, y);
+    y[GE] = u.gps_error_decay * x[GE];
+    y[GN] = u.gps_error_decay * x[GN];
+  }
+  template <int K> static void f_sigma_set(Eigen::Matrix<Scalar, kStateDim, 2 * K + 1>& Y, const Input& u, Scalar dt) {
+    usv_sigma_pairs<UsvGpsErrorModel, K>(Y, u, dt);
+  }
+  /// The noise carried through a step: the kinematics' constant-velocity part, the error's decay.
+  static void carry_noise(StateCov& Q, const Input& u, Scalar dt) {
+    carry_cv_noise(Q, dt);
+    Q.row(GE) *= u.gps_error_decay;
+    Q.row(GN) *= u.gps_error_decay;
+    Q.col(GE) *= u.gps_error_decay;
+    Q.col(GN) *= u.gps_error_decay;
   }
 
   static StateCov process_noise(Scalar dt, const NoiseDensities<Scalar>& q) {

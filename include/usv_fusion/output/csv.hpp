@@ -75,8 +75,37 @@ class NavCsvWriter {
         ok = false;
         return;
       }
+      if (fixed_fast(v, precision)) return;
       const auto r = std::to_chars(buf.data() + n, buf.data() + buf.size(), v, std::chars_format::fixed, precision);
       end_field(r);
+    }
+    /// The bytes std::to_chars(fixed, precision) writes, by integer arithmetic: |v| 10^p rounded
+    /// where that rounding cannot differ from the exact value's (away from a half by more than the
+    /// product's rounding error), else false (the caller takes to_chars). test_perf_equivalence_csv.cpp.
+    bool fixed_fast(double v, int precision) {
+      static constexpr double kScale[] = {1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+      static constexpr std::uint32_t kScaleInt[] = {1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u,
+                                                    10000000u, 100000000u, 1000000000u};
+      if (precision < 1 || precision > 9 || buf.size() - n < 48) return false;
+      const double x = std::abs(v) * kScale[precision];
+      if (!(x < 1e15)) return false;
+      const double whole = std::floor(x), frac = x - whole;  // both exact
+      if (!(std::abs(frac - 0.5) > x * 4e-16 + 1e-300)) return false;  // too close to a tie to be sure
+      const std::uint64_t q = static_cast<std::uint64_t>(whole) + (frac > 0.5 ? 1u : 0u);
+      const std::uint64_t ip = q / kScaleInt[precision];
+      std::uint32_t fp = static_cast<std::uint32_t>(q % kScaleInt[precision]);
+      char* p = buf.data() + n;
+      if (std::signbit(v)) *p++ = '-';
+      p = std::to_chars(p, buf.data() + buf.size(), ip).ptr;
+      *p++ = '.';
+      for (int i = precision - 1; i >= 0; --i) {
+        p[i] = static_cast<char>('0' + fp % 10u);
+        fp /= 10u;
+      }
+      p += precision;
+      n = static_cast<std::size_t>(p - buf.data());
+      buf[n++] = ',';
+      return true;
     }
     void flags(std::uint32_t f) {
       if (!ok) return;
