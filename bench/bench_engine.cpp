@@ -1,14 +1,17 @@
-// Google Benchmark: the product's filter (UKF on the bias-augmented 8-state model) predict, GPS
-// and compass updates; FusionEngine per sample on a realistic stream; the whole replay path per
+// Google Benchmark: the product's filter (UKF on the 10-state UsvGpsErrorModel: marginalised
+// predict, argument ukf covariance_interval) and the 8-state bias model's predict, GPS and compass updates; FusionEngine per sample on a realistic stream; the whole replay path per
 // sentence (decode + engine). Run: bench_engine --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
+#include "usv_fusion/models/usv_gps_error_model.hpp"
 #include "usv_fusion/replay.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
@@ -40,6 +43,39 @@ void BM_BiasUkfPredict(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_BiasUkfPredict);
+
+// UkfParams::covariance_interval where the filter has it (this file also builds against the filter before it).
+template <class P, class = void> struct has_interval : std::false_type {};
+template <class P> struct has_interval<P, std::void_t<decltype(P::covariance_interval)>> : std::true_type {};
+template <class P> P params_with_interval(int n) {
+  P p;
+  if constexpr (has_interval<P>::value) p.covariance_interval = n;
+  return p;
+}
+
+/// The product's predict: one 50 Hz IMU step of the 10-state model (sigma points over its 8 head states).
+void BM_GpsErrorUkfPredict(benchmark::State& st) {
+  using Gm = UsvGpsErrorModel<double>;
+  Ukf<Gm> f(params_with_interval<UkfParams<double>>(static_cast<int>(st.range(0))));
+  Gm::State x = Gm::State::Zero();
+  x.head<8>() << 120, -45, 1.5, -0.7, 3.1, 0.01, -0.02, 1e-4;
+  x.tail<2>() << 0.7, -0.4;
+  Gm::StateCov P = Gm::StateCov::Identity() * 1e-4;
+  P.diagonal().head<5>() << 2, 3, 0.04, 0.05, 0.002;
+  P(0, 2) = P(2, 0) = 0.05;
+  P(8, 8) = P(9, 9) = 1.5;
+  P(0, 8) = P(8, 0) = -0.9;
+  f.reset(x, P);
+  NoiseDensities<double> q{2e-4, 2e-6, 1e-7, 1e-10, 1.25, 120.0};
+  const auto Q = Gm::process_noise(0.02, q);
+  Gm::Input u{0.1, 0.05, 0.02};
+  u.gps_error_decay = std::exp(-0.02 / 120.0);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.predict(0.02, u, Q));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_GpsErrorUkfPredict)->Arg(1)->Arg(5);
 
 // Each iteration restores the prior (a copy of the filter, included in the time: an upper bound).
 template <class Meas> void BM_BiasUkfUpdate(benchmark::State& st) {

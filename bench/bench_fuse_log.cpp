@@ -10,6 +10,7 @@
 #include <sstream>
 #include <streambuf>
 #include <string>
+#include <type_traits>
 
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
@@ -53,10 +54,17 @@ class NullBuf : public std::streambuf {
   int overflow(int c) override { return c; }
 };
 
+// ukf.covariance_interval where the engine has it (this file also builds against the engine before it).
+template <class C, class = void> struct has_interval : std::false_type {};
+template <class C> struct has_interval<C, std::void_t<decltype(C::covariance_interval)>> : std::true_type {};
+template <class C> void set_interval(C& c, int n) {
+  if constexpr (has_interval<C>::value) c.covariance_interval = n;
+}
+
 void BM_FuseLog(benchmark::State& st) {
   const SeaLog& log = sea_log();
   EngineConfig cfg;
-  cfg.ukf.covariance_interval = static_cast<int>(st.range(0));
+  set_interval(cfg.ukf, static_cast<int>(st.range(0)));
   std::int64_t rows = 0;
   for (auto _ : st) {
     std::istringstream in(log.text);

@@ -30,7 +30,8 @@ template <class Mat> inline bool cholesky_lower(const Mat& A, Mat& L) {
   constexpr int N = Mat::RowsAtCompileTime;
   static_assert(N > 0 && N == Mat::ColsAtCompileTime, "cholesky_lower: a fixed-size square matrix");
   L.setZero();
-  for (int j = 0; j < N; ++j) {
+#pragma GCC unroll 16
+  for (int j = 0; j < N; ++j) {  // unrolled: the inner trip counts become constants
     Scalar d = A(j, j);
     for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
     if (!(d > Scalar(0) && d < std::numeric_limits<Scalar>::infinity())) return false;

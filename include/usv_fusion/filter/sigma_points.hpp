@@ -4,6 +4,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
+
+#include "usv_fusion/angles.hpp"
 
 namespace usv_fusion {
 
@@ -66,6 +69,29 @@ inline void merwe_sigma_points(const Eigen::Matrix<Scalar, N, 1>& m, const Eigen
   }
 }
 
+namespace detail {
+/// Space::kAngleIndex: the one angle entry of a D-vector whose other entries are Euclidean
+/// (Space::residual is then a - b with that entry wrapped); -1 when the space does not declare it.
+template <class Space, int D, class = void> struct angle_index : std::integral_constant<int, -1> {};
+template <class Space, int D>
+struct angle_index<Space, D, std::enable_if_t<(Space::kStateDim == D && Space::kAngleIndex >= 0)>>
+    : std::integral_constant<int, Space::kAngleIndex> {};
+}  // namespace detail
+
+/// R_i = Y_i (-) m for every column (Space::residual), vectorised when the space declares its angle.
+template <class Space, int D, int S, typename Scalar>
+inline void sigma_residuals(const Eigen::Matrix<Scalar, D, S>& Y, const Eigen::Matrix<Scalar, D, 1>& m,
+                            Eigen::Matrix<Scalar, D, S>& R) {
+  using Vec = Eigen::Matrix<Scalar, D, 1>;
+  if constexpr (detail::angle_index<Space, D>::value >= 0) {
+    constexpr int a = detail::angle_index<Space, D>::value;
+    R = Y.colwise() - m;
+    for (int i = 0; i < S; ++i) R(a, i) = wrap_pi(R(a, i));
+  } else {
+    for (int i = 0; i < S; ++i) R.col(i) = Space::residual(Vec(Y.col(i)), m);
+  }
+}
+
 /// Weighted mean of sigma points (eqs. 10, 19) on the Space's manifold: the weighted mean
 /// of the residuals about the centre point Y0, added back to Y0. For Euclidean components
 /// this is sum_i Wm_i Y_i (the weights sum to 1); for an angle it cannot flip by pi the
@@ -76,7 +102,13 @@ inline Eigen::Matrix<Scalar, D, 1> sigma_mean(const Eigen::Matrix<Scalar, D, S>&
   using Vec = Eigen::Matrix<Scalar, D, 1>;
   const Vec y0 = Y.col(0);
   Vec acc = Vec::Zero();
-  for (int i = 1; i < S; ++i) acc += wm[i] * Space::residual(Vec(Y.col(i)), y0);
+  if constexpr (detail::angle_index<Space, D>::value >= 0) {  // all residuals at once, then the angle's wrapped
+    Eigen::Matrix<Scalar, D, S> R;
+    sigma_residuals<Space>(Y, y0, R);
+    for (int i = 1; i < S; ++i) acc += wm[i] * R.col(i);
+  } else {
+    for (int i = 1; i < S; ++i) acc += wm[i] * Space::residual(Vec(Y.col(i)), y0);
+  }
   return Space::add(y0, acc);
 }
 

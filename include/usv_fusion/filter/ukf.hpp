@@ -246,8 +246,9 @@ template <class Model> class Ukf {
   /// exact and the head-tail block by the statistical linearisation A = D L_hh^-1 (see the file comment).
   void form_covariance(StateCov& P) const {
     // Stored transposed (point by row): the sums over the points run down contiguous columns.
-    Eigen::Matrix<Scalar, kSet, kHead> Rt;
-    for (int i = 0; i < kSet; ++i) Rt.row(i) = Model::residual(State(Y_.col(i)), x_).template head<kHead>().transpose();
+    SetMatrix Rf;
+    sigma_residuals<Model>(Y_, x_, Rf);
+    const Eigen::Matrix<Scalar, kSet, kHead> Rt = Rf.template topRows<kHead>().transpose();
     const Eigen::Matrix<Scalar, kSet, kHead> Rwt = wh_.wc.asDiagonal() * Rt;
     Eigen::Matrix<Scalar, kHead, kHead> Phh = Qacc_.template topLeftCorner<kHead, kHead>();
     for (int c = 0; c < kHead; ++c) {  // lower triangle, mirrored: symmetric by construction

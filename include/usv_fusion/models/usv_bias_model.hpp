@@ -19,6 +19,7 @@ template <typename Scalar_> struct UsvBiasModel {
   static constexpr int kStateDim = 8;
   static constexpr bool kHasImuBias = true;
   static constexpr bool kHasGpsError = false;
+  static constexpr int kAngleIndex = 4;  // THETA: residual() wraps it, the rest is Euclidean
   static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;

@@ -21,6 +21,7 @@ template <typename Scalar_> struct UsvGpsErrorModel {
   static constexpr int kStateDim = 10;
   static constexpr bool kHasImuBias = true;
   static constexpr bool kHasGpsError = true;
+  static constexpr int kAngleIndex = 4;  // THETA: residual() wraps it, the rest is Euclidean
   static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
   static constexpr int kLinearTail = 2;  // ge, gn: linear, and in f of no other state (filter/ukf.hpp)
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7, GE = 8, GN = 9 };

@@ -121,6 +121,7 @@ template <typename Scalar_> struct UsvModel {
   static constexpr int kStateDim = 5;  // eq. 2: [px, py, vx, vy, theta]
   static constexpr bool kHasImuBias = false;
   static constexpr bool kHasGpsError = false;
+  static constexpr int kAngleIndex = 4;  // THETA: residual() wraps it, the rest is Euclidean
   static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
   enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4 };
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
