@@ -74,4 +74,4 @@ ukf:
   alpha: 1.0                             # Merwe sigma-point spread; (0, 10]
   beta: 2.0                              # prior knowledge of the distribution (2: Gaussian); [0, 10]
   kappa: 0.0                             # secondary scaling; [-4, 100]
-  covariance_interval: 1                 # predicts per factorisation of P (1: every predict); [1, 50]
+  covariance_interval: 5                 # predicts per factorisation of P (1: every predict); [1, 50]
