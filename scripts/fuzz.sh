@@ -37,6 +37,12 @@ while [ $# -gt 0 ]; do
 done
 [ -n "$mode" ] || { echo "usage: $0 --ci | --long HOURS | --runs N [--only t1,t2] [--fast]" >&2; exit 2; }
 
+# Debian's clang and its libFuzzer runtime: installed here when missing (setup.sh does not need them).
+if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev
+fi
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 configure() {  # build folder, sanitizers
