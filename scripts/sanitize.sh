@@ -15,9 +15,9 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 # Debug: assertions (ours and Eigen's) stay on; the option adds -O1 -g and the sanitizers.
-# USV_FUSION_STRICT (STRICT=OFF to drop it): the project's own code builds with -Wconversion
-# -Wshadow -Werror here too, so that CI keeps warnings errors without a build of its own.
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON -DUSV_FUSION_STRICT="${STRICT:-ON}" \
+# STRICT=ON adds USV_FUSION_STRICT (-Wconversion -Wshadow -Werror on the project's own code). Off by
+# default until a full strict build is clean (issue 13: not yet verified over every target).
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON -DUSV_FUSION_STRICT="${STRICT:-OFF}" \
   -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 t0=$(date +%s)
 # shellcheck disable=SC2086

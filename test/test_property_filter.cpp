@@ -44,7 +44,6 @@ template <class Model> void check_spd(const Ukf<Model>& f, int step) {
 template <class Model> void run_property(int cases, int steps) {
   using S = typename Model::Scalar;
   using State = typename Model::State;
-  using Cov = typename Model::StateCov;
   constexpr int N = Model::kStateDim;
   for_all(cases, [steps](std::mt19937_64& rng) {
     Ukf<Model> f;
