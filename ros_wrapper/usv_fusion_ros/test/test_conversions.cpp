@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include <usv_fusion/engine.hpp>
+#include <usv_fusion/engine/config_presets.hpp>
 
 #include "usv_fusion_ros/conversions.hpp"
 #include "usv_fusion_ros/params.hpp"
@@ -407,9 +408,11 @@ TEST(Engine, NoFixNavSatFixIsCountedAndNeverUsed) {
 
 TEST(Engine, NavSatFixCovarianceSetsTheFixNoise) {
   // Two engines, the same fixes and headings, the NavSatFix covariance 0.25 m^2 in one and
-  // 25 m^2 in the other: the library uses the receiver's own figure (GpsFix::std_en_m).
+  // 25 m^2 in the other: the library uses the receiver's own figure (GpsFix::std_en_m) as the
+  // fix's white noise. The paper's conditions leave out the embedded defaults' Gauss-Markov part
+  // (1.25 m, unobservable in 2 s), which would otherwise dominate both.
   auto run = [](double var) {
-    uf::FusionEngine e;
+    uf::FusionEngine e(uf::paper_conditions());
     for (int i = 0; i < 20; ++i) {
       const double t = 0.1 * i;
       geometry_msgs::QuaternionStamped h;
