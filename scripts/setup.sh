@@ -30,6 +30,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# ROS (roslaunch, rostest) needs "localhost" to resolve; a minimal system may have no /etc/hosts.
+if ! getent hosts localhost >/dev/null 2>&1 && [ ! -e /etc/hosts ] && [ "$(id -u)" -eq 0 ]; then
+  echo "setup: no /etc/hosts: writing one with localhost (ROS needs it)"
+  printf '127.0.0.1\tlocalhost\n::1\tlocalhost ip6-localhost ip6-loopback\n' > /etc/hosts
+fi
+
 echo "setup: building with colcon"
 # The library (root) and the ROS package nested in ros_wrapper/: name both, so that discovery
 # finds the nested package after the first build too.
