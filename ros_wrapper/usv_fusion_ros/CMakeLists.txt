@@ -35,6 +35,11 @@ add_executable(realtime_probe tools/realtime_probe.cpp)
 target_include_directories(realtime_probe PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(realtime_probe PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
 
+# roscpp's own cost of receiving imu/data: a subscriber with an empty inline callback.
+add_executable(bare_subscriber tools/bare_subscriber.cpp)
+target_include_directories(bare_subscriber PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(bare_subscriber PRIVATE ${catkin_LIBRARIES} usv_fusion_ros_warnings)
+
 # The rostest's scenario over many seeds through the same conversions (no ROS transport): the
 # spread behind the rostest's bounds.
 add_executable(replay_seeds tools/replay_seeds.cpp)
@@ -46,7 +51,7 @@ add_executable(scenario_to_bag tools/scenario_to_bag.cpp)
 target_include_directories(scenario_to_bag PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(scenario_to_bag PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
 
-install(TARGETS usv_fusion_node realtime_probe scenario_to_bag replay_seeds RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS usv_fusion_node realtime_probe bare_subscriber scenario_to_bag replay_seeds RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/measure_realtime.sh scripts/score_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # One configuration file for the daemon, fuse_log and the node: the repository's own.

@@ -31,4 +31,15 @@ if [ -n "${USV_FUSION_RT_PRIORITY:-}" ]; then RT=(chrt -f "$USV_FUSION_RT_PRIORI
 node=$!
 pids+=($node)
 echo "usv_fusion_node pid $node; load average: $(cut -d' ' -f1-3 /proc/loadavg); $(nproc) cores; scheduling: ${RT[*]:-normal}"
+# USV_FUSION_BARE=tcp|udp: also run bare_subscriber (an empty inline imu/data callback) over the
+# same window: what roscpp's reception costs by itself.
+bare_pid=
+if [ -n "${USV_FUSION_BARE:-}" ]; then
+  bare=()
+  [ "$USV_FUSION_BARE" = udp ] && bare=(--udp)
+  rosrun usv_fusion_ros bare_subscriber --warmup 5 --duration "$SECONDS_TO_MEASURE" "${bare[@]}" &
+  bare_pid=$!
+  pids+=($bare_pid)
+fi
 "${RT[@]}" rosrun usv_fusion_ros realtime_probe --duration "$SECONDS_TO_MEASURE" --pid "$node"
+if [ -n "$bare_pid" ]; then wait "$bare_pid" || true; fi
