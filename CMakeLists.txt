@@ -25,8 +25,9 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 if(USV_FUSION_SANITIZE)
-  # -O1 keeps the stacks readable; every report aborts (no recovery), so a test cannot pass over one.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g)
+  # -O1 keeps the stacks readable (-g1: file and line in every report, for a third less build
+  # time than -g); every report aborts (no recovery), so a test cannot pass over one.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 if(USV_FUSION_COVERAGE)
@@ -59,6 +60,35 @@ if(USV_FUSION_STRICT)
   # Only our own headers and programs: Eigen, GoogleTest, yaml-cpp etc. come in as SYSTEM
   # include directories (imported targets), so their warnings stay silent.
   target_compile_options(usv_fusion_warnings INTERFACE -Wconversion -Wshadow -Werror)
+  if(USV_FUSION_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 at -O1 with the sanitizers reports -Wmaybe-uninitialized inside libstdc++'s <regex>
+    # and std::variant's copy of Eigen members: code it inlined from system headers, not ours.
+    # Still printed, not an error; the release strict build keeps it an error.
+    target_compile_options(usv_fusion_warnings INTERFACE -Wno-error=maybe-uninitialized)
+  endif()
+endif()
+
+# The instrumented builds (sanitizers, coverage: -O0/-O1) compile the UKFs and engines once, in
+# src/engine_instances.cpp, and link them, instead of compiling them again in every test and
+# example (include/usv_fusion/engine/instances.hpp): under ASan + UBSan that halved the build.
+# Not in release builds: there it halved the engine-heavy programs' compile time, but the whole
+# build only went from about 15 to 14 minutes on this 2-core machine (the filter tests, which
+# instantiate the UKF directly, dominate), and release builds keep the plain header-only path the
+# library's users get. Not for the libFuzzer build either, whose targets must instrument the
+# engine themselves. Users of the installed library never define USV_FUSION_EXTERN_INSTANCES.
+if((USV_FUSION_SANITIZE OR USV_FUSION_COVERAGE) AND NOT USV_FUSION_BUILD_FUZZERS)
+  set(_extern_default ON)
+else()
+  set(_extern_default OFF)
+endif()
+option(USV_FUSION_EXTERN_TEMPLATES "Compile the engines once and link them (instrumented builds)" ${_extern_default})
+if(USV_FUSION_EXTERN_TEMPLATES)
+  add_library(usv_fusion_instances STATIC src/engine_instances.cpp)
+  target_link_libraries(usv_fusion_instances PRIVATE usv_fusion usv_fusion_warnings)
+  target_compile_definitions(usv_fusion_instances PRIVATE USV_FUSION_EXTERN_INSTANCES=1)
+  # Every target defined from here on (examples, src, test, bench) declares and links them.
+  add_compile_definitions(USV_FUSION_EXTERN_INSTANCES=1)
+  link_libraries(usv_fusion_instances)
 endif()
 
 find_package(yaml-cpp QUIET)

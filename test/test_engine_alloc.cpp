@@ -1,28 +1,10 @@
 // FusionEngine's steady state allocates nothing: global operator new is counted here.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "alloc_counter.hpp"
 #include "engine_test_util.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/engine/config_presets.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace usv_fusion;
 
@@ -48,7 +30,7 @@ TEST(EngineAllocation, SteadyStateAllocatesNothing) {
   for (const auto& s : warmup) e.push(s);
   ASSERT_TRUE(e.initialised());
 
-  const long before = g_allocations.load();
+  const long before = g_allocs.load();
   double sink = 0.0;
   for (const auto& s : steady) {
     e.push(s);
@@ -66,7 +48,7 @@ TEST(EngineAllocation, SteadyStateAllocatesNothing) {
   CompassHeading old;
   old.t = e.time() - 2.0;
   e.push(old);
-  const long after = g_allocations.load();
+  const long after = g_allocs.load();
   EXPECT_EQ(after - before, 0) << "allocations during " << steady.size() << " samples";
   EXPECT_TRUE(std::isfinite(sink));
   EXPECT_GE(e.counters().gps_implausible, 1u);

@@ -81,13 +81,12 @@ template <class Filter> class BasicFusionEngine {
   }
 
   /// One sample, in receive-time order. Counted in exactly one counter (counters()).
-  void push(const SensorSample& s) {
-    ++counters_[std::visit([this](const auto& v) { return this->handle(v); }, s)];
-  }
-  template <class Sample, class = std::enable_if_t<!std::is_same_v<Sample, SensorSample>>>
-  void push(const Sample& s) {
-    ++counters_[handle(s)];
-  }
+  void push(const SensorSample& s);
+  void push(const ImuSample& s);
+  void push(const GpsFix& s);
+  void push(const GpsVelocity& s);
+  void push(const GpsNoise& s);
+  void push(const CompassHeading& s);
 
   bool initialised() const { return initialised_; }
   double time() const { return time_.time(); }
@@ -98,24 +97,11 @@ template <class Filter> class BasicFusionEngine {
   const MagneticVariation& magnetic_variation() const { return compass_.variation(); }
 
   /// The state at the engine's time (the last sample's).
-  NavState state() const { return build(filter_, time(), aiding(time())); }
+  NavState state() const;
 
   /// The state predicted to t, leaving the engine unchanged; constant time. Earlier t: state().
   /// Beyond timing.max_horizon_s past the last sample: the last state, flagged kNavStale.
-  NavState state_at(double t) const {
-    if (!initialised_ || !(t > time())) return state();
-    AidingStatus a = aiding(t);
-    if (t - time() > cfg_.timing.max_horizon_s) {
-      a.stale = true;
-      return build(filter_, t, a);
-    }
-    Filter f = filter_;
-    if (!propagator_.predict_bounded(f, time(), t)) {
-      a.fault = true;
-      return build(filter_, time(), a);
-    }
-    return build(f, t, a);
-  }
+  NavState state_at(double t) const;
 
  private:
   using PositionChannel = GatedChannel<GpsPositionOf<Model>>;   // a fix with the receiver's correlated error
@@ -393,6 +379,35 @@ template <class Filter> class BasicFusionEngine {
   double last_compass_used_t_ = -std::numeric_limits<double>::infinity();
 };
 
+// The members every caller reaches the engine through, defined out of the class so that they are
+// not inline: with the project's explicit instantiations (engine/instances.hpp) a program then
+// compiles none of the engine.
+template <class Filter> void BasicFusionEngine<Filter>::push(const SensorSample& s) {
+  ++counters_[std::visit([this](const auto& v) { return this->handle(v); }, s)];
+}
+template <class Filter> void BasicFusionEngine<Filter>::push(const ImuSample& s) { ++counters_[handle(s)]; }
+template <class Filter> void BasicFusionEngine<Filter>::push(const GpsFix& s) { ++counters_[handle(s)]; }
+template <class Filter> void BasicFusionEngine<Filter>::push(const GpsVelocity& s) { ++counters_[handle(s)]; }
+template <class Filter> void BasicFusionEngine<Filter>::push(const GpsNoise& s) { ++counters_[handle(s)]; }
+template <class Filter> void BasicFusionEngine<Filter>::push(const CompassHeading& s) { ++counters_[handle(s)]; }
+template <class Filter> NavState BasicFusionEngine<Filter>::state_at(double t) const {
+  if (!initialised_ || !(t > time())) return state();
+  AidingStatus a = aiding(t);
+  if (t - time() > cfg_.timing.max_horizon_s) {
+    a.stale = true;
+    return build(filter_, t, a);
+  }
+  Filter f = filter_;
+  if (!propagator_.predict_bounded(f, time(), t)) {
+    a.fault = true;
+    return build(filter_, time(), a);
+  }
+  return build(f, t, a);
+}
+template <class Filter> NavState BasicFusionEngine<Filter>::state() const {
+  return build(filter_, time(), aiding(time()));
+}
+
 /// The product's engine: the paper's UKF on the paper's model with the IMU biases and the GPS
 /// receiver's correlated error estimated (UsvGpsErrorModel, 10 states).
 using FusionEngine = BasicFusionEngine<Ukf<UsvGpsErrorModel<double>>>;
@@ -402,3 +417,6 @@ using BiasFusionEngine = BasicFusionEngine<Ukf<UsvBiasModel<double>>>;
 using PaperFusionEngine = BasicFusionEngine<Ukf<UsvModel<double>>>;
 
 }  // namespace usv_fusion
+
+// The project's instrumented builds compile the engines once (no effect without its macro).
+#include "usv_fusion/engine/instances.hpp"
