@@ -10,6 +10,7 @@
 #include "usv_fusion/engine/gps_policy.hpp"
 #include "usv_fusion/engine/imu_leveller.hpp"
 #include "usv_fusion/engine/initialiser.hpp"
+#include "usv_fusion/engine/measurement_time.hpp"
 #include "usv_fusion/engine/nav_state_builder.hpp"
 #include "usv_fusion/engine/propagator.hpp"
 #include "usv_fusion/engine/time_base.hpp"
@@ -100,6 +101,22 @@ TEST(TimeBase, UtcNeverConfirmsAGapOnItsOwn) {
   EXPECT_EQ(tb.decide(1010.0, 2000.0), TimeDecision::suspect);
   EXPECT_EQ(tb.decide(1010.02), TimeDecision::suspect);
   EXPECT_EQ(tb.decide(1010.04), TimeDecision::gap);
+}
+
+// ---- MeasurementTime ----
+TEST(MeasurementTime, OneEpochOneTimeAndAnyFiniteReceiveTime) {
+  GpsConfig c;
+  c.align_utc = true;
+  c.latency_s = 0.2;
+  MeasurementTime mt(c);
+  // GGA then RMC of one epoch, the second 0.15 s later on the line: the same measurement time.
+  const double a = mt.of(1000.30, 3600.0), b = mt.of(1000.45, 3600.0);
+  EXPECT_NEAR(a, 1000.10, 1e-9);
+  EXPECT_NEAR(b, a, 1e-9);
+  // Receive times far outside any voyage (UBSan found the bucket arithmetic overflowing at
+  // -1e300): defined, finite results.
+  MeasurementTime far(c);
+  for (double t : {-1e300, 1e300, -9.3e18, 9.3e18}) EXPECT_TRUE(std::isfinite(far.of(t, 10.0))) << t;
 }
 
 // ---- Propagator ----

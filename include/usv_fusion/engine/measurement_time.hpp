@@ -46,8 +46,14 @@ class MeasurementTime {
     double min = std::numeric_limits<double>::infinity();
   };
 
+  /// The bucket of time t, bounded so that neither the cast nor newest_ - kBuckets can overflow
+  /// for any finite t (UBSan: a receive time of -1e300 did).
+  static long bucket_of(double t) {
+    constexpr double kMaxIndex = 9.0e15;
+    return static_cast<long>(std::clamp(std::floor(t / kBucketS), -kMaxIndex, kMaxIndex));
+  }
   void note(double t, double offset) {
-    const long k = static_cast<long>(std::floor(t / kBucketS));
+    const long k = bucket_of(t);
     const long n = static_cast<long>(kBuckets);
     Bucket& b = buckets_[static_cast<std::size_t>(((k % n) + n) % n)];
     if (b.index != k) b = Bucket{k, offset};
