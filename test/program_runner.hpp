@@ -40,13 +40,21 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under ASan + UBSan (scripts/sanitize.sh) the programs run several times slower: a quick run of
+// simulate_scenarios (one seed per scenario) went past 120 s there.
+inline constexpr double kDefaultTimeoutS = 900.0;
+#else
+inline constexpr double kDefaultTimeoutS = 120.0;
+#endif
+
 struct RunOptions {
   std::string stdin_path = "/dev/null";
   std::string stdout_path;                 // empty: a scratch file (Run::out)
   long file_size_limit_bytes = -1;         // RLIMIT_FSIZE for the program (-1: none)
   std::vector<std::pair<std::string, std::string>> env;  // set in the program's environment
   std::string cwd;                         // empty: the test's
-  double timeout_s = 120.0;
+  double timeout_s = kDefaultTimeoutS;
 };
 
 struct Run {

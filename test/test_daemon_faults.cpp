@@ -269,10 +269,15 @@ TEST(DaemonFaults, RealtimeRefusedFallsBackToNormalSchedulingWithAWarning) {
   ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "imu"), "lines") > 50; }, 20)) << "it still works";
   const auto st = status_of(d);
   for (const auto& t : st["tasks"]) EXPECT_EQ(t["policy"], "SCHED_OTHER") << t.dump();
-  EXPECT_FALSE(st["memory_locked"].get<bool>());
   const std::string err = d.process().err();
   EXPECT_NE(err.find("warning: SCHED_FIFO refused"), std::string::npos) << err;
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer intercepts mlockall and returns 0 without locking anything, so under
+  // scripts/sanitize.sh the daemon cannot see the refusal; the release suite checks it.
+#else
+  EXPECT_FALSE(st["memory_locked"].get<bool>());
   EXPECT_NE(err.find("warning: memory not locked"), std::string::npos) << err;
+#endif
   EXPECT_EQ(d.terminate(), 0);
 }
 

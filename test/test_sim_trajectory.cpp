@@ -47,8 +47,9 @@ IntegrationError integrate_aligned(const Trajectory& traj, double dt) {
   Integrator in{s0.pos_en, s0.vel_en, s0.yaw_rad, {}};
   for (const auto& seg : traj.segments()) {
     const long n = std::max(1L, static_cast<long>(std::ceil(seg.duration / dt)));
-    const double h = seg.duration / n;
-    for (long k = 1; k <= n; ++k) in.step(seg.at((k - 1) * h), seg.at(k * h), h);
+    const double h = seg.duration / static_cast<double>(n);
+    for (long k = 1; k <= n; ++k)
+      in.step(seg.at(static_cast<double>(k - 1) * h), seg.at(static_cast<double>(k) * h), h);
   }
   return in.e;
 }
@@ -58,7 +59,7 @@ IntegrationError integrate_fixed_rate(const Trajectory& traj, double dt) {
   Integrator in{prev.pos_en, prev.vel_en, prev.yaw_rad, {}};
   const long n = static_cast<long>(traj.duration() / dt);
   for (long k = 1; k <= n; ++k) {
-    const TruthState cur = traj.at(k * dt);
+    const TruthState cur = traj.at(static_cast<double>(k) * dt);
     in.step(prev, cur, dt);
     prev = cur;
   }
