@@ -72,9 +72,8 @@ endif()
 # src/engine_instances.cpp, and link them, instead of compiling them again in every test and
 # example (include/usv_fusion/engine/instances.hpp): under ASan + UBSan that halved the build.
 # Not in release builds: there it halved the engine-heavy programs' compile time, but the whole
-# build only went from about 15 to 14 minutes on this 2-core machine (the filter tests, which
-# instantiate the UKF directly, dominate), and release builds keep the plain header-only path the
-# library's users get. Not for the libFuzzer build either, whose targets must instrument the
+# build's CPU time did not fall (1 749 s against 1 735 s: the filter tests, which instantiate the
+# UKF directly, dominate; BENCHMARKS.md), so release builds keep the header-only path users get. Not for the libFuzzer build either, whose targets must instrument the
 # engine themselves. Users of the installed library never define USV_FUSION_EXTERN_INSTANCES.
 if((USV_FUSION_SANITIZE OR USV_FUSION_COVERAGE) AND NOT USV_FUSION_BUILD_FUZZERS)
   set(_extern_default ON)

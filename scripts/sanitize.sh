@@ -12,12 +12,16 @@ export PATH=/usr/bin:$PATH
 BUILD=${BUILD:-build-asan}
 JOBS=${JOBS:-$(nproc)}
 launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Hits across clones of the same commit (CI clones afresh): paths relative to the checkout.
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
+fi
 
-# Debug: assertions (ours and Eigen's) stay on; the option adds -O1 -g and the sanitizers.
-# STRICT=ON adds USV_FUSION_STRICT (-Wconversion -Wshadow -Werror on the project's own code). Off by
-# default until a full strict build is clean (issue 13: not yet verified over every target).
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON -DUSV_FUSION_STRICT="${STRICT:-OFF}" \
+# Debug: assertions (ours and Eigen's) stay on; the option adds -O1 -g1 and the sanitizers, and
+# compiles the engines once (USV_FUSION_EXTERN_TEMPLATES). STRICT (default ON) adds
+# USV_FUSION_STRICT (-Wconversion -Wshadow -Werror on the project's own code).
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_SANITIZE=ON -DUSV_FUSION_STRICT="${STRICT:-ON}" \
   -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 t0=$(date +%s)
 # shellcheck disable=SC2086
