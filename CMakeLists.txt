@@ -73,8 +73,9 @@ endif()
 # example (include/usv_fusion/engine/instances.hpp): under ASan + UBSan that halved the build.
 # Not in release builds: there it halved the engine-heavy programs' compile time, but the whole
 # build's CPU time did not fall (1 749 s against 1 735 s: the filter tests, which instantiate the
-# UKF directly, dominate; BENCHMARKS.md), so release builds keep the header-only path users get. Not for the libFuzzer build either, whose targets must instrument the
-# engine themselves. Users of the installed library never define USV_FUSION_EXTERN_INSTANCES.
+# UKF directly, dominate; BENCHMARKS.md), so release builds keep the header-only path users get.
+# Not for the libFuzzer build either, whose targets must instrument the engine themselves. Users of
+# the installed library never define USV_FUSION_EXTERN_INSTANCES.
 if((USV_FUSION_SANITIZE OR USV_FUSION_COVERAGE) AND NOT USV_FUSION_BUILD_FUZZERS)
   set(_extern_default ON)
 else()

@@ -8,10 +8,9 @@
 // not instantiate them. Release builds and users of the header-only library never define the
 // macro, and this header then declares nothing.
 #include "usv_fusion/engine/fusion_engine.hpp"
-#include "usv_fusion/filter/ekf.hpp"
 
-#if defined(USV_FUSION_EXTERN_INSTANCES) && !defined(USV_FUSION_INSTANCES_DECLARED)
-#define USV_FUSION_INSTANCES_DECLARED
+#if defined(USV_FUSION_EXTERN_INSTANCES)
+#include "usv_fusion/filter/ekf.hpp"
 #define USV_FUSION_INSTANCE_LIST(X)                          \
   X(class Ukf<UsvModel<double>>)                             \
   X(class Ukf<UsvBiasModel<double>>)                         \
