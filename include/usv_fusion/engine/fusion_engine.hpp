@@ -381,7 +381,8 @@ template <class Filter> class BasicFusionEngine {
 
 // The members every caller reaches the engine through, defined out of the class so that they are
 // not inline: with the project's explicit instantiations (engine/instances.hpp) a program then
-// compiles none of the engine.
+// compiles none of the engine. One overload per sample type, not a member template: an explicit
+// instantiation does not cover member templates, so every program would compile handle() again.
 template <class Filter> void BasicFusionEngine<Filter>::push(const SensorSample& s) {
   ++counters_[std::visit([this](const auto& v) { return this->handle(v); }, s)];
 }
