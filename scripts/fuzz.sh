@@ -44,7 +44,11 @@ if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev
 fi
 launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Hits across clones of the same commit (CI clones afresh): paths relative to the checkout.
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
+fi
 configure() {  # build folder, sanitizers
   cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
     -DUSV_FUSION_BUILD_FUZZERS=ON -DUSV_FUSION_FUZZ_SANITIZERS="$2" -DUSV_FUSION_BUILD_TESTS=OFF \
@@ -56,10 +60,13 @@ if [ "$fast" -eq 1 ]; then
   configure "$BUILD" none
 fi
 targets=()
+# The list is read whole first: `ninja ... | grep -q` under pipefail fails when grep stops reading
+# early (ninja's SIGPIPE), which dropped the last-listed target (control) at random.
+known=$(ninja -C "$BUILD" -t targets all 2>/dev/null)
 for t in nmea log replay config control; do
   if [ -n "$only" ] && [[ ",$only," != *",$t,"* ]]; then continue; fi
   # A target is built only when its code exists (control: the daemon's src/usv_fusiond/command.hpp).
-  if ninja -C "$BUILD" -t targets all 2>/dev/null | grep -q "^fuzz_$t:"; then targets+=("$t"); fi
+  if grep -q "^fuzz_$t:" <<<"$known"; then targets+=("$t"); fi
 done
 [ ${#targets[@]} -gt 0 ] || { echo "fuzz: no targets" >&2; exit 2; }
 t0=$(date +%s)

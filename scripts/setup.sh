@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 export PATH=/usr/bin:$PATH
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   libeigen3-dev libyaml-cpp-dev libboost-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev libcli11-dev
   python3 python3-numpy python3-matplotlib
@@ -37,7 +37,14 @@ if ! getent hosts localhost >/dev/null 2>&1 && [ ! -e /etc/hosts ] && [ "$(id -u
 fi
 
 echo "setup: building with colcon"
+# ccache: a rebuild, or a fresh clone of a commit built before (CI), compiles only what changed.
+# Paths relative to the checkout make the clones' objects alike; USV_FUSION_CCACHE=0 turns it off.
+launcher=()
+if [ "${USV_FUSION_CCACHE:-1}" = 1 ] && command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
+fi
 # The library (root) and the ROS package nested in ros_wrapper/: name both, so that discovery
 # finds the nested package after the first build too.
 colcon build --base-paths . ros_wrapper --event-handlers console_cohesion+ \
-  --cmake-args -G Ninja -DCMAKE_BUILD_TYPE=Release
+  --cmake-args -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
