@@ -159,52 +159,53 @@ class Backoff {
   double next_s_;
 };
 
-/// A serial device or pseudo-terminal, raw 8N1 at the configured rate. Reopened (same path, so a
-/// udev or emulator symlink may point elsewhere by then) after EOF/EIO, with a backoff.
-class SerialSource final : public ByteSource {
+/// What a serial and a TCP source share: the read loop on an asio stream, and on a failure or a
+/// lost connection the close, the counting (DeviceChannel) and the retry after a backoff.
+/// Derived provides open() (which ends in opened() or failed()) and closed_text(ec).
+template <class Derived, class Stream> class ReconnectingSource : public ByteSource {
  public:
-  SerialSource(asio::io_context& io, const DeviceSpec& spec, DeviceChannel& ch, ReconnectPolicy p)
-      : spec_(spec), ch_(ch), port_(io), timer_(io), backoff_(p) {}
+  ReconnectingSource(asio::io_context& io, DeviceChannel& ch, ReconnectPolicy p)
+      : ch_(ch), stream_(io), timer_(io), backoff_(p) {}
 
-  void start() override { open(); }
+  void start() override { self().open(); }
   void stop() override {
     stopping_ = true;
     timer_.cancel();
+    self().cancel_pending();
     boost::system::error_code ec;
-    port_.close(ec);
+    stream_.close(ec);
   }
 
- private:
-  void open() {
-    if (stopping_) return;
-    boost::system::error_code ec;
-    port_.open(spec_.path, ec);
-    if (!ec) port_.set_option(asio::serial_port_base::baud_rate(spec_.baud), ec);
-    if (!ec) port_.set_option(asio::serial_port_base::character_size(8), ec);
-    if (!ec) port_.set_option(asio::serial_port_base::parity(asio::serial_port_base::parity::none), ec);
-    if (!ec) port_.set_option(asio::serial_port_base::stop_bits(asio::serial_port_base::stop_bits::one), ec);
-    if (!ec) port_.set_option(asio::serial_port_base::flow_control(asio::serial_port_base::flow_control::none), ec);
-    if (ec) {
-      boost::system::error_code ignored;
-      port_.close(ignored);
-      ch_.on_open_failed("open " + spec_.path + ": " + ec.message());
-      retry();
-      return;
-    }
+ protected:
+  void opened() {
     backoff_.reset();
     ch_.on_open();
     read();
   }
+  void failed(const std::string& why) {
+    boost::system::error_code ignored;
+    stream_.close(ignored);
+    ch_.on_open_failed(why);
+    retry();
+  }
+  void cancel_pending() {}
+
+  DeviceChannel& ch_;
+  Stream stream_;
+  bool stopping_ = false;
+
+ private:
+  Derived& self() { return static_cast<Derived&>(*this); }
 
   void read() {
-    port_.async_read_some(asio::buffer(buf_), [this](const boost::system::error_code& ec, std::size_t n) {
+    stream_.async_read_some(asio::buffer(buf_), [this](const boost::system::error_code& ec, std::size_t n) {
       const std::int64_t stamp = mono_ns();
       if (n > 0) ch_.on_bytes(buf_.data(), n, stamp);
       if (stopping_) return;
       if (ec) {
         boost::system::error_code ignored;
-        port_.close(ignored);
-        ch_.on_close(spec_.path + ": " + (ec == asio::error::eof ? std::string("end of file") : ec.message()));
+        stream_.close(ignored);
+        ch_.on_close(self().closed_text(ec));
         retry();
         return;
       }
@@ -215,94 +216,74 @@ class SerialSource final : public ByteSource {
   void retry() {
     timer_.expires_after(backoff_.next());
     timer_.async_wait([this](const boost::system::error_code& ec) {
-      if (!ec) open();
+      if (!ec && !stopping_) self().open();
     });
   }
 
-  DeviceSpec spec_;
-  DeviceChannel& ch_;
-  asio::serial_port port_;
   asio::steady_timer timer_;
   Backoff backoff_;
-  bool stopping_ = false;
   std::array<char, 4096> buf_{};
 };
 
+/// A serial device or pseudo-terminal, raw 8N1 at the configured rate. Reopened (same path, so a
+/// udev or emulator symlink may point elsewhere by then) after EOF/EIO, with a backoff.
+class SerialSource final : public ReconnectingSource<SerialSource, asio::serial_port> {
+ public:
+  SerialSource(asio::io_context& io, const DeviceSpec& spec, DeviceChannel& ch, ReconnectPolicy p)
+      : ReconnectingSource(io, ch, p), spec_(spec) {}
+
+  void open() {
+    if (stopping_) return;
+    boost::system::error_code ec;
+    stream_.open(spec_.path, ec);
+    if (!ec) stream_.set_option(asio::serial_port_base::baud_rate(spec_.baud), ec);
+    if (!ec) stream_.set_option(asio::serial_port_base::character_size(8), ec);
+    if (!ec) stream_.set_option(asio::serial_port_base::parity(asio::serial_port_base::parity::none), ec);
+    if (!ec) stream_.set_option(asio::serial_port_base::stop_bits(asio::serial_port_base::stop_bits::one), ec);
+    if (!ec) stream_.set_option(asio::serial_port_base::flow_control(asio::serial_port_base::flow_control::none), ec);
+    if (ec) return failed("open " + spec_.path + ": " + ec.message());
+    opened();
+  }
+  std::string closed_text(const boost::system::error_code& ec) const {
+    return spec_.path + ": " + (ec == asio::error::eof ? std::string("end of file") : ec.message());
+  }
+
+ private:
+  DeviceSpec spec_;
+};
+
 /// NMEA over TCP: a client of a gpsd-style or multiplexer feed; reconnects with a backoff.
-class TcpSource final : public ByteSource {
+class TcpSource final : public ReconnectingSource<TcpSource, asio::ip::tcp::socket> {
  public:
   TcpSource(asio::io_context& io, const DeviceSpec& spec, DeviceChannel& ch, ReconnectPolicy p)
-      : spec_(spec), ch_(ch), resolver_(io), socket_(io), timer_(io), backoff_(p) {}
+      : ReconnectingSource(io, ch, p), spec_(spec), resolver_(io) {}
 
-  void start() override { connect(); }
-  void stop() override {
-    stopping_ = true;
-    timer_.cancel();
-    resolver_.cancel();
-    boost::system::error_code ec;
-    socket_.close(ec);
+  void open() {
+    if (stopping_) return;
+    resolver_.async_resolve(spec_.endpoint.host, std::to_string(spec_.endpoint.port),
+                            [this](const boost::system::error_code& ec, const asio::ip::tcp::resolver::results_type& results) {
+                              if (stopping_) return;
+                              if (ec) return failed("resolve " + name() + ": " + ec.message());
+                              asio::async_connect(stream_, results,
+                                                  [this](const boost::system::error_code& ec2, const asio::ip::tcp::endpoint&) {
+                                                    if (stopping_) return;
+                                                    if (ec2) return failed("connect " + name() + ": " + ec2.message());
+                                                    boost::system::error_code ignored;
+                                                    stream_.set_option(asio::socket_base::keep_alive(true), ignored);
+                                                    opened();
+                                                  });
+                            });
+  }
+  void cancel_pending() { resolver_.cancel(); }
+  std::string closed_text(const boost::system::error_code& ec) const {
+    return name() + ": " + (ec == asio::error::eof ? std::string("closed by peer") : ec.message());
   }
 
  private:
   std::string name() const { return "tcp:" + spec_.endpoint.host + ":" + std::to_string(spec_.endpoint.port); }
 
-  void connect() {
-    if (stopping_) return;
-    resolver_.async_resolve(spec_.endpoint.host, std::to_string(spec_.endpoint.port),
-                            [this](const boost::system::error_code& ec, const asio::ip::tcp::resolver::results_type& results) {
-                              if (stopping_) return;
-                              if (ec) return fail("resolve " + name() + ": " + ec.message());
-                              asio::async_connect(socket_, results,
-                                                  [this](const boost::system::error_code& ec2, const asio::ip::tcp::endpoint&) {
-                                                    if (stopping_) return;
-                                                    if (ec2) return fail("connect " + name() + ": " + ec2.message());
-                                                    boost::system::error_code ignored;
-                                                    socket_.set_option(asio::socket_base::keep_alive(true), ignored);
-                                                    backoff_.reset();
-                                                    ch_.on_open();
-                                                    read();
-                                                  });
-                            });
-  }
-
-  void fail(const std::string& why) {
-    boost::system::error_code ignored;
-    socket_.close(ignored);
-    ch_.on_open_failed(why);
-    retry();
-  }
-
-  void read() {
-    socket_.async_read_some(asio::buffer(buf_), [this](const boost::system::error_code& ec, std::size_t n) {
-      const std::int64_t stamp = mono_ns();
-      if (n > 0) ch_.on_bytes(buf_.data(), n, stamp);
-      if (stopping_) return;
-      if (ec) {
-        boost::system::error_code ignored;
-        socket_.close(ignored);
-        ch_.on_close(name() + ": " + (ec == asio::error::eof ? std::string("closed by peer") : ec.message()));
-        retry();
-        return;
-      }
-      read();
-    });
-  }
-
-  void retry() {
-    timer_.expires_after(backoff_.next());
-    timer_.async_wait([this](const boost::system::error_code& ec) {
-      if (!ec) connect();
-    });
-  }
-
   DeviceSpec spec_;
-  DeviceChannel& ch_;
   asio::ip::tcp::resolver resolver_;
-  asio::ip::tcp::socket socket_;
-  asio::steady_timer timer_;
-  Backoff backoff_;
-  bool stopping_ = false;
-  std::array<char, 4096> buf_{};
 };
 
 /// A timestamped log (log.hpp) played as this sensor's device: the lines whose source token is
