@@ -24,7 +24,7 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <pthread.h>
-#include <signal.h>
+#include <signal.h>  // NOLINT(modernize-deprecated-headers): sigaction and sigset_t are POSIX, not <csignal>
 #include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -46,8 +46,6 @@
 
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -159,14 +157,15 @@ void BM_DaemonLatencyAndCpu(benchmark::State& state) {
                                      "--imu", (dir / "imu").string(), "--listen", "127.0.0.1:0", "--port-file",
                                      port_file.string(), "--status", "off", "--autostart", "--rate", std::to_string(rate)};
     if (record) {
-      argv.push_back("--record");
+      argv.emplace_back("--record");
       argv.push_back((dir / "rec.log").string());
     }
     if (cpu >= 0) {
-      argv.push_back("--cpu");
+      argv.emplace_back("--cpu");
       argv.push_back(std::to_string(cpu));
     }
     std::vector<char*> args;
+    args.reserve(argv.size() + 1);
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
     posix_spawn_file_actions_t fa;

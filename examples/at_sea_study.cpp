@@ -23,6 +23,7 @@
 #include "usv_fusion/io/standard_output.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
+#include "usv_fusion/io/guarded_main.hpp"
 
 using namespace usv_fusion;
 
@@ -117,7 +118,7 @@ void write_log(const std::string& path, const sim::Scenario& sc, const sim::AtSe
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   CLI::App app{"Issue 9: the at-sea Monte Carlo through the product's fusion path, with the engine's criteria per seed"};
   int seeds = 20, threads = 2;
   std::string scenario = "all", effects, config_path, log_path;
@@ -192,3 +193,5 @@ int main(int argc, char** argv) {
   }
   return io::close_stdout("at_sea_study") ? io::kExitOk : io::kExitFailure;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("at_sea_study", argc, argv, program_main); }

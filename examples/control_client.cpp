@@ -14,7 +14,7 @@
 
 #include <netdb.h>
 #include <poll.h>
-#include <signal.h>
+#include <signal.h>  // NOLINT(modernize-deprecated-headers): sigaction and sigset_t are POSIX, not <csignal>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -27,6 +27,7 @@
 #include <iostream>
 #include <string>
 #include <vector>
+#include <usv_fusion/io/guarded_main.hpp>
 
 namespace {
 
@@ -146,7 +147,7 @@ class Client {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   CLI::App app{"Control client for usv_fusiond: authenticate, send commands, print or record the stream"};
   std::string connect, token, token_file, output;
   std::vector<std::string> items;
@@ -234,3 +235,5 @@ int main(int argc, char** argv) {
   }
   return status;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("control_client", argc, argv, program_main); }

@@ -22,10 +22,11 @@
 #include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/output/summary.hpp"
 #include "usv_fusion/replay.hpp"
+#include "usv_fusion/io/guarded_main.hpp"
 
 using namespace usv_fusion;
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   io::prepare_signals_for_output();
   CLI::App app{"Replay a timestamped sensor log through the usv_fusion UKF and write the fused track as CSV"};
   std::string input, output, config_path;
@@ -82,3 +83,5 @@ int main(int argc, char** argv) {
   }
   return io::kExitOk;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("fuse_log", argc, argv, program_main); }

@@ -27,6 +27,7 @@
 
 #include <usv_fusion/log.hpp>
 #include <usv_fusion/nmea/messages.hpp>
+#include <usv_fusion/io/guarded_main.hpp>
 
 using namespace usv_fusion;
 using namespace usv_fusion::nmea;
@@ -172,7 +173,7 @@ int write_error(const Output& out) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   bool lenient = false;
   const char* path = nullptr;
   for (int i = 1; i < argc; ++i) {
@@ -181,12 +182,10 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
       Output out;
       return out.write(kUsage) && out.close() ? kExitOk : write_error(out);
-    } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
-      return usage();
-    } else if (!path) {
+    } else if (!path && !(argv[i][0] == '-' && argv[i][1] != '\0')) {
       path = argv[i];
     } else {
-      return usage();
+      return usage();  // an unknown option, or a second path
     }
   }
   if (path && std::strcmp(path, "-") == 0) path = nullptr;
@@ -254,3 +253,5 @@ int main(int argc, char** argv) {
   }
   return kExitOk;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("nmea_dump", argc, argv, program_main); }

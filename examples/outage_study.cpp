@@ -20,6 +20,7 @@
 #include "usv_fusion/sim/faults.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/engine/config_yaml.hpp"
+#include "usv_fusion/io/guarded_main.hpp"
 
 using namespace usv_fusion;
 
@@ -37,7 +38,7 @@ OutageErrors outage_errors(const eval::FilterScore& f, double t0, double t1) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   CLI::App app{"Issue 3 faults on scenario 2: the product's 8-state UKF against the paper's 5-state UKF"};
   int seeds = 20;
   std::string config_path;
@@ -81,3 +82,5 @@ int main(int argc, char** argv) {
               product_over, seeds, worst_product, paper_over, seeds, worst_paper);
   return io::close_stdout("outage_study") ? io::kExitOk : io::kExitFailure;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("outage_study", argc, argv, program_main); }

@@ -15,7 +15,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <signal.h>
+#include <signal.h>  // NOLINT(modernize-deprecated-headers): sigaction and sigset_t are POSIX, not <csignal>
 #include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
@@ -36,6 +36,7 @@
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
+#include "usv_fusion/io/guarded_main.hpp"
 
 namespace {
 
@@ -275,7 +276,7 @@ struct Emulator {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   using namespace usv_fusion;
   CLI::App app{"Play a simulated scenario or a timestamped log onto serial ports or pseudo-terminals in real time"};
   std::string gps, compass, imu, log_path, stats;
@@ -416,3 +417,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("sensor_emulator", argc, argv, program_main); }

@@ -28,6 +28,7 @@
 
 #include "usv_fusion/engine/config_yaml.hpp"
 #include "usv_fusion/output/summary.hpp"
+#include "usv_fusion/io/guarded_main.hpp"
 #include "usv_fusiond/acquisition.hpp"
 #include "usv_fusiond/clock.hpp"
 #include "usv_fusiond/control_server.hpp"
@@ -164,7 +165,7 @@ void print_summary(const Pipeline& p, const DaemonInfo& info) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   Options o;
   CLI::App app{"usv_fusiond: the on-board navigation fusion daemon (serial sensors, prioritised tasks, TCP control)"};
   app.add_option("--gps", o.device[kGps], "GPS: DEV[@BAUD] (default 4800), tcp:HOST:PORT, or log:FILE[@Nx]");
@@ -409,3 +410,5 @@ int main(int argc, char** argv) {
   print_summary(*pipe, info);
   return pipe->output.record_failed.load() ? 1 : 0;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("usv_fusiond", argc, argv, program_main); }

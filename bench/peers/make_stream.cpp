@@ -21,10 +21,11 @@
 #include <usv_fusion/nmea/decoder.hpp>
 #include <usv_fusion/sim/scenarios.hpp>
 #include <usv_fusion/sim/simulator.hpp>
+#include <usv_fusion/io/guarded_main.hpp>
 
 using namespace usv_fusion;
 
-int main(int argc, char** argv) {
+static int program_main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: make_stream OUT_DIR [SECONDS] [LOG_SEEDS] [UKF_SECONDS]\n";
     return 2;
@@ -103,3 +104,5 @@ int main(int argc, char** argv) {
               n_mixed, n_common, n_steps, n_log);
   return 0;
 }
+
+int main(int argc, char** argv) { return usv_fusion::io::guarded_main("make_stream", argc, argv, program_main); }

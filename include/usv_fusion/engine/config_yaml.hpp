@@ -61,7 +61,7 @@ inline std::string describe_value(const YAML::Node& v) {
   if (!v.IsScalar()) return "nothing";
   const std::string& tag = v.Tag();
   const std::string& sc = v.Scalar();
-  const std::string text = "'" + (sc.size() <= 40 ? sc : sc.substr(0, 40) + "...") + "'";
+  std::string text = "'" + (sc.size() <= 40 ? sc : sc.substr(0, 40) + "...") + "'";
   if (tag == "?") return text;
   if (tag == "!") return "the quoted string " + text;
   const std::string core = "tag:yaml.org,2002:";

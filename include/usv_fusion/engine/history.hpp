@@ -127,8 +127,11 @@ template <class Filter, class Model> class History {
         p.hold(e.t, e.held);
         take_snapshot(e.t, f, p, base_ + i + 1);  // (no trimming here: the replay walks the event indices)
         return true;
+      // Position and RtkPosition are one type for a model without a GPS error state: the same code there.
+      // NOLINTBEGIN(bugprone-branch-clone)
       case Kind::position: return f.template update<Position>(e.z, e.R).status != FilterStatus::fault_not_pd;
       case Kind::rtk_position: return f.template update<RtkPosition>(e.z, e.R).status != FilterStatus::fault_not_pd;
+      // NOLINTEND(bugprone-branch-clone)
       case Kind::velocity: return f.template update<Velocity>(e.z, e.R).status != FilterStatus::fault_not_pd;
       case Kind::heading:
         return f.template update<Heading>(typename Heading::Vector(e.z[0]), typename Heading::Cov(e.R(0, 0))).status !=
