@@ -11,7 +11,7 @@
 //   d: the raw sentences only (~use_nmea_sentence)         -> accuracy through the library's parser
 // Pacing (lockstep): every message has its own stamp; after each one the test waits until a and b
 // have published the odometry that includes it, and c every 20 ms of sim time (d, whose stamps
-// are its receive clock, is only kept within 0.5 s). So a loaded
+// are its receive clock, within one 50 Hz step of the clock: kDLagS). So a loaded
 // machine slows the replay down instead of reordering or dropping messages, and a and b see the
 // same sequence: their answers must agree to rounding.
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -55,6 +55,7 @@ constexpr double kT0 = 1000.0;        // sim clock at the start of the scenario 
 constexpr double kSettleS = 30.0;     // errors are scored from this long after the first output
 constexpr double kMaxSpeedup = 20.0;  // never replay faster than this (not absurdly fast)
 constexpr double kLockstepTimeoutS = 20.0;
+constexpr double kDLagS = 0.021;      // d (receive-clock stamps) is kept this close to the clock
 constexpr double kHeadingDelayS = 0.003;  // heading stamps trail the measurement (own stamps, no ties)
 constexpr double kVelDelayS = 0.001;      // the velocity (RMC) arrives after the fix (GGA)
 const char* const kNodes[] = {"a", "b", "c", "d"};
@@ -357,13 +358,16 @@ class Replay {
     }
   }
 
-  /// d stamps the sentences with its receive clock, so its outputs need not reach t; it only must
-  /// not fall far behind (its queue holds 1000 sentences). Waits at most a second, never fails.
+  /// d stamps the sentences with its receive clock, so its outputs need not reach t; but every
+  /// 20 ms it falls behind the clock is 20 ms of error in its stamps (5 cm at 2.5 m/s), so it is
+  /// kept within one 50 Hz step: a loaded machine slows the replay instead (a fresh-machine run
+  /// under load, kept within 0.5 s, gave d a position RMSE of 1.74 m). Waits at most a second,
+  /// never fails.
   void keep_up_d(double t) {
     std::unique_lock<std::mutex> l(mu_);
     auto& d = out_["d"];
     if (d.odom.empty()) return;
-    cv_.wait_for(l, std::chrono::seconds(1), [&] { return d.last_odom_t >= t - 0.5; });
+    cv_.wait_for(l, std::chrono::seconds(1), [&] { return d.last_odom_t >= t - kDLagS; });
   }
 
   void replay() {
