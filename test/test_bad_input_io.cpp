@@ -13,9 +13,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 #include "program_runner.hpp"
+#include "usv_fusion/io/guarded_main.hpp"
 #include "usv_fusion/io/output_file.hpp"
 #include "usv_fusion/io/run_program.hpp"
 
@@ -225,4 +228,23 @@ TEST(RunProgram, ArgumentsArriveAsTheyAreWithoutAShell) {
   const auto killed = io::run_program({"sh", "-c", "kill -9 $$"});
   EXPECT_EQ(killed.signal, 9);
   EXPECT_FALSE(killed.ok());
+}
+
+// Every program's main() runs behind guarded_main: an exception nothing caught is status 1 and a
+// named message, not std::terminate's abort (clang-tidy bugprone-exception-escape).
+TEST(GuardedMain, AnExceptionNothingCaughtIsStatusOneAndAMessage) {
+  char name[] = "prog";
+  char* argv[] = {name, nullptr};
+  testing::internal::CaptureStderr();
+  const int rc = usv_fusion::io::guarded_main("prog", 1, argv, [](int, char**) -> int {
+    throw std::runtime_error("the disk fell off");
+  });
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(rc, usv_fusion::io::kExitFailure);
+  EXPECT_EQ(err, "prog: internal error: the disk fell off\n");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(usv_fusion::io::guarded_main("prog", 1, argv, [](int, char**) -> int { throw 42; }),
+            usv_fusion::io::kExitFailure);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("prog: internal error"), std::string::npos);
+  EXPECT_EQ(usv_fusion::io::guarded_main("prog", 1, argv, [](int argc, char**) { return argc + 6; }), 7);
 }
