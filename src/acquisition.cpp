@@ -216,7 +216,7 @@ template <class Derived, class Stream> class ReconnectingSource : public ByteSou
   void retry() {
     timer_.expires_after(backoff_.next());
     timer_.async_wait([this](const boost::system::error_code& ec) {
-      if (!ec && !stopping_) self().open();
+      if (!ec) self().open();  // open() itself returns when stopping
     });
   }
 

@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <new>
 #include <stdexcept>
 #include <string>
 
