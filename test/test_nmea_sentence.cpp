@@ -1,6 +1,10 @@
 // Sentence validation: checksum classes, talkers, proprietary, length bound, field helpers.
 #include <gtest/gtest.h>
 
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+#include <random>
 #include <set>
 #include <string>
 
@@ -137,6 +141,21 @@ TEST(Fields, Decimal) {
   EXPECT_EQ(v, 0.1);
   for (const char* bad : {"", "-", "+", ".", "1.2.3", "1e5", "inf", "nan", " 1", "1 ", "0x10", "--1", "1-"})
     EXPECT_FALSE(parse_decimal(bad, v)) << bad;
+  // Every shape up to 24 digits, against std::from_chars (correctly rounded): the same double.
+  std::mt19937 rng(11);
+  for (int i = 0; i < 200000; ++i) {
+    const int n = 1 + static_cast<int>(rng() % 24);
+    std::string d;
+    for (int k = 0; k < n; ++k) d += static_cast<char>('0' + rng() % 10);
+    const int dot = static_cast<int>(rng() % static_cast<unsigned>(n + 2)) - 1;  // -1: no dot
+    if (dot >= 0) d.insert(static_cast<std::size_t>(dot), 1, '.');
+    double ref = 0.0;
+    std::from_chars(d.data(), d.data() + d.size(), ref, std::chars_format::fixed);
+    ASSERT_TRUE(parse_decimal(d, v)) << d;
+    ASSERT_EQ(v, ref) << d;
+    ASSERT_TRUE(parse_decimal("-" + d, v)) << d;
+    ASSERT_EQ(v, -ref) << d;
+  }
 }
 
 TEST(Fields, LatLonUtcEastPositive) {
@@ -257,4 +276,28 @@ TEST(Sentence, PeekAddressReadsTalkerAndTypeOfAFailedSentence) {
   Sentence s;
   for (const char* unreadable : {"garbage", ",1.7,-30.40,M,*7D", "$", "$GP,1*00", "$gpgga,1*00", "$GPG\x01GA,1*00", ""})
     EXPECT_FALSE(peek_address(unreadable, s)) << unreadable;
+}
+
+// The checksum loop's 8-byte test (detail::ordinary8) agrees with the byte classes for every byte
+// value at every position of a word of ordinary bytes, and for two unusual bytes in one word.
+TEST(Sentence, WordTestAgreesWithTheByteClassesEverywhere) {
+  for (int pos = 0; pos < 8; ++pos)
+    for (int v = 0; v < 256; ++v) {
+      unsigned char b[8] = {'G', 'P', ',', '0', '9', '.', 'z', '~'};
+      b[pos] = static_cast<unsigned char>(v);
+      std::uint64_t w = 0;
+      std::memcpy(&w, b, 8);
+      EXPECT_EQ(detail::ordinary8(w), detail::kSentenceClass[static_cast<std::size_t>(v)] == 0) << pos << " " << v;
+    }
+  for (int v = 0; v < 256; ++v)
+    for (int u = 0; u < 256; u += 17) {
+      unsigned char b[8] = {' ', 'A', ',', '0', '9', '.', 'z', '~'};
+      b[1] = static_cast<unsigned char>(v);
+      b[6] = static_cast<unsigned char>(u);
+      std::uint64_t w = 0;
+      std::memcpy(&w, b, 8);
+      const bool expected = detail::kSentenceClass[static_cast<std::size_t>(v)] == 0 &&
+                            detail::kSentenceClass[static_cast<std::size_t>(u)] == 0;
+      EXPECT_EQ(detail::ordinary8(w), expected) << v << " " << u;
+    }
 }

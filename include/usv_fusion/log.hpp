@@ -8,7 +8,6 @@
 // Lines end at LF, CR or CR LF, in any mixture (old loggers write CR only).
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +20,8 @@
 #include <streambuf>
 #include <string_view>
 #include <system_error>
+
+#include "usv_fusion/nmea/fields.hpp"
 
 namespace usv_fusion {
 
@@ -251,20 +252,9 @@ class LogReader {
     std::string_view sentence = line.substr(j);
     while (!sentence.empty() && detail::is_blank(sentence.back())) sentence.remove_suffix(1);
 
-    // The time: [+-]digits[.digits], finite (from_chars alone would also take "inf", "nan", "1e5").
-    bool plain = true;
-    for (std::size_t k = 0; k < tok.size(); ++k) {
-      const char c = tok[k];
-      if (!((c >= '0' && c <= '9') || c == '.' || (k == 0 && (c == '+' || c == '-')))) plain = false;
-    }
+    // The time: [+-]digits[.digits], finite (correctly rounded, as from_chars; no "inf", "nan", "1e5").
     double t = 0.0;
-    bool is_time = false;
-    if (plain) {
-      const char* const b = tok.data() + (tok[0] == '+' ? 1 : 0);
-      const char* const e = tok.data() + tok.size();
-      const auto r = std::from_chars(b, e, t, std::chars_format::fixed);
-      is_time = r.ec == std::errc() && r.ptr == e && std::isfinite(t);
-    }
+    const bool is_time = nmea::parse_decimal(tok, t) && std::isfinite(t);
     if (!is_time) {
       const bool shaped = !source.empty() && !sentence.empty() && (sentence[0] == '$' || sentence[0] == '!');
       out.error = (detail::number_like(tok) || shaped) ? LogError::bad_time : LogError::not_nmea;

@@ -38,22 +38,25 @@ inline bool parse_decimal(std::string_view s, double& out) {
     ++p;
   }
   const char* const num = p;  // first digit or '.'
+  // Integer part, then fraction part; past 19 digits mant wraps and only the slow path is used.
   std::uint64_t mant = 0;
-  int ndigits = 0;
-  int nfrac = 0;
-  bool dot = false;
-  for (; p != end; ++p) {
-    const unsigned d = static_cast<unsigned char>(*p) - '0';
-    if (d < 10) {
-      if (ndigits < 19) mant = mant * 10 + d;
-      ++ndigits;
-      if (dot) ++nfrac;
-    } else if (*p == '.' && !dot) {
-      dot = true;
-    } else {
-      return false;
-    }
+  unsigned d = 0;
+  while (p != end && (d = static_cast<unsigned char>(*p) - '0') < 10) {
+    mant = mant * 10 + d;
+    ++p;
   }
+  int nfrac = 0;
+  const bool dot = p != end && *p == '.';
+  if (dot) {
+    const char* const frac = ++p;
+    while (p != end && (d = static_cast<unsigned char>(*p) - '0') < 10) {
+      mant = mant * 10 + d;
+      ++p;
+    }
+    nfrac = static_cast<int>(p - frac);
+  }
+  if (p != end) return false;
+  const int ndigits = static_cast<int>(p - num) - (dot ? 1 : 0);
   if (ndigits == 0) return false;
   if (ndigits <= 19 && mant <= (std::uint64_t{1} << 53) && nfrac <= 22) {
     double v = static_cast<double>(mant) / detail::kPow10[nfrac];

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string_view>
 
 #include <usv_fusion/nmea/checksum.hpp>
@@ -63,6 +64,16 @@ constexpr std::array<std::uint8_t, 256> make_sentence_classes() {
   return t;
 }
 inline constexpr std::array<std::uint8_t, 256> kSentenceClass = make_sentence_classes();
+/// True when none of the 8 bytes in x is outside 0x20..0x7E or one of '*', '$', '!' (class 0).
+/// Byte-parallel tests (exact as "any byte" tests; the per-byte flags may overcount).
+constexpr bool ordinary8(std::uint64_t x) {
+  constexpr std::uint64_t k1 = 0x0101010101010101ULL, kHi = 0x8080808080808080ULL;
+  auto has_zero = [](std::uint64_t v) { return (v - 0x0101010101010101ULL) & ~v & 0x8080808080808080ULL; };
+  const std::uint64_t below = (x - k1 * 0x20) & ~x;   // a byte < 0x20 (among bytes < 0x80)
+  const std::uint64_t above = (x + k1 * 0x01) | x;    // a byte > 0x7E
+  const std::uint64_t special = has_zero(x ^ (k1 * '*')) | has_zero(x ^ (k1 * '$')) | has_zero(x ^ (k1 * '!'));
+  return (((below | above) & kHi) | special) == 0;
+}
 constexpr bool is_upper_alnum(char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); }
 /// The address (talker + type, or 'P' + manufacturer code) of a sentence starting with out.start.
 inline Error parse_address(std::string_view address, Sentence& out) {
@@ -105,7 +116,18 @@ inline Error parse_sentence(std::string_view line, Sentence& out, bool lenient_c
   // One pass: printable check, embedded start characters, checksum, find '*'.
   const char* p = s.data() + 1;
   const char* const end = s.data() + s.size();
-  std::uint8_t sum = 0;
+  // Eight ordinary bytes at a time (XOR is byte-wise, so the words' XOR folds to the bytes' XOR),
+  // then byte by byte from the first word holding anything else.
+  std::uint64_t acc = 0;
+  for (std::uint64_t x = 0; end - p >= 8; p += 8) {
+    std::memcpy(&x, p, 8);
+    if (!detail::ordinary8(x)) break;
+    acc ^= x;
+  }
+  acc ^= acc >> 32;
+  acc ^= acc >> 16;
+  acc ^= acc >> 8;
+  auto sum = static_cast<std::uint8_t>(acc);
   for (; p != end; ++p) {
     const unsigned char c = static_cast<unsigned char>(*p);
     const std::uint8_t k = detail::kSentenceClass[c];
