@@ -193,7 +193,7 @@ template <class Model> class Ukf {
       S.noalias() += w_.wc[i] * (dy * dy.transpose());
       C.noalias() += w_.wc[i] * (dx * dy.transpose());
     }
-    return correct<Meas>(z, mu, S, C, gate_nis, res);
+    return correct<Meas>(z, mu, S, C, gate_nis, res, P_);
   }
 
   /// Exact update for a linear measurement z = H x (angle residuals wrapped): mu = h(m),
@@ -207,12 +207,29 @@ template <class Model> class Ukf {
     UpdateResult<Scalar, M> res;
     if (!detail::update_inputs_finite(z, R, gate_nis)) return res;  // fault_non_finite
     if (!factor_ok_) return fail(res, FilterStatus::fault_not_pd);
-    if (const FilterStatus st = settle(); st != FilterStatus::ok) return fail(res, st);
+    // With predicts pending, the prior P is formed but not factored: the posterior's factorisation
+    // in commit() checks what is stored; the prior is factored only when nothing was committed.
+    StateCov Pm;
+    if (pending_ > 0) {
+      form_covariance(Pm);
+      detail::symmetrise(Pm);
+    }
+    const StateCov& Pp = pending_ > 0 ? Pm : P_;
     const Eigen::Matrix<Scalar, M, kN> H = Meas::H();
     const typename Meas::Vector mu = Meas::h(x_);
-    const Eigen::Matrix<Scalar, kN, M> C = P_ * H.transpose();
+    const Eigen::Matrix<Scalar, kN, M> C = Pp * H.transpose();
     typename Meas::Cov S = H * C + R;
-    return correct<Meas>(z, mu, S, C, gate_nis, res);
+    correct<Meas>(z, mu, S, C, gate_nis, res, Pp);
+    if (pending_ > 0) {
+      if (res.status == FilterStatus::ok) {
+        pending_ = 0;
+      } else if (const FilterStatus st = commit(x_, Pm); st != FilterStatus::ok) {
+        res.status = abandon(st);  // the prior itself is not usable: back to the last factorisation
+      } else {
+        pending_ = 0;
+      }
+    }
+    return res;
   }
 
  private:
@@ -308,13 +325,13 @@ template <class Model> class Ukf {
   // Common tail of both updates: gate (filter/innovation.hpp), eqs. 22-24 and the commit.
   template <class Meas, class Res>
   Res& correct(const typename Meas::Vector& z, const typename Meas::Vector& mu, typename Meas::Cov& S,
-               const Eigen::Matrix<Scalar, kN, Meas::kDim>& C, Scalar gate_nis, Res& res) {
+               const Eigen::Matrix<Scalar, kN, Meas::kDim>& C, Scalar gate_nis, Res& res, const StateCov& prior) {
     Eigen::LLT<typename Meas::Cov> llt;
     if (!detail::gate_innovation<Meas>(z, mu, S, gate_nis, res, llt)) return res;
     // K = C S^-1 (eq. 22), computed as (S^-1 C')'.
     const Eigen::Matrix<Scalar, kN, Meas::kDim> K = llt.solve(C.transpose()).transpose();
     const State m = Model::add(x_, K * res.innovation);            // eq. 23
-    StateCov P = P_ - K * S * K.transpose();                        // eq. 24
+    StateCov P = prior - K * S * K.transpose();                     // eq. 24
     res.status = commit(m, P);
     return res;
   }
