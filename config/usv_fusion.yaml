@@ -47,6 +47,7 @@ imu:
   level: true                            # level the specific force (false: the paper's 2-D eq. 1)
   use_device_attitude: true              # level with the device's roll and pitch when sent
   tilt_time_constant_s: 10.0             # estimated tilt: gravity correction time; [0.1, 1000]
+  batch_s: 0.1                           # IMU intervals per predict, at most this long (0: one predict per sample); [0, 0.5]
 plausibility:
   max_speed_mps: 30.0                    # speed over ground a vessel can have; (0, 1000]
   max_accel_mps2: 15.0                   # levelled horizontal acceleration; (0, 1000]

@@ -58,6 +58,14 @@ TEST(ConfigSchema, OutOfRangeValuesAreNamedWithTheirRange) {
   c.imu.timeout_s = std::nan("");
   EXPECT_NE(validate(c).find("imu.timeout_s = nan"), std::string::npos);
   EXPECT_THROW(config_from_yaml(YAML::Load("timing: {max_predict_step_s: 1e-300}")), ConfigError);
+  c = EngineConfig{};
+  c.imu.batch_s = 0.6;
+  EXPECT_EQ(validate(c), "imu.batch_s = 0.6 is outside [0, 0.5]");
+  c.imu.batch_s = 0.3;  // in range, but a batch longer than the IMU's timeout would outlive the reading
+  c.imu.timeout_s = 0.25;
+  EXPECT_EQ(validate(c), "imu.batch_s must be below imu.timeout_s");
+  c.imu.batch_s = 0.0;  // one predict per sample
+  EXPECT_EQ(validate(c), "");
 }
 
 TEST(ConfigYaml, KeysOverrideDefaults) {

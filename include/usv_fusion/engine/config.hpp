@@ -63,6 +63,7 @@ struct ImuConfig {
   bool level = true;             // rotate the specific force into the level frame (false: the paper's 2-D eq. 1)
   bool use_device_attitude = true;  // level with the device's roll/pitch when it sends them (VNYMR)
   double tilt_time_constant_s = 10.0;  // otherwise estimate the tilt: gyro, corrected towards gravity with this
+  double batch_s = 0.1;  // IMU intervals gathered into one predict over at most this (engine/imu_batch.hpp); 0: every sample
 };
 
 /// What a small surface vessel can do: values beyond these are rejected as implausible.

@@ -104,6 +104,8 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
     c.imu.use_device_attitude);
   v(KeyInfo{"imu", "tilt_time_constant_s", closed(0.1, 1000), "estimated tilt: gravity correction time"},
     c.imu.tilt_time_constant_s);
+  v(KeyInfo{"imu", "batch_s", closed(0, 0.5), "IMU intervals per predict, at most this long (0: one predict per sample)"},
+    c.imu.batch_s);
   // plausibility
   v(KeyInfo{"plausibility", "max_speed_mps", positive(1000), "speed over ground a vessel can have"},
     c.plausibility.max_speed_mps);

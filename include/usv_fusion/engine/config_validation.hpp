@@ -35,6 +35,7 @@ inline std::string validate(const EngineConfig& c) {
   if (!(t.backward_tolerance_s < t.time_reset_s)) return "timing.backward_tolerance_s must be below timing.time_reset_s";
   if (!(t.jump_s <= t.max_gap_s)) return "timing.jump_s must not exceed timing.max_gap_s";
   if (!(c.imu.timeout_s <= t.max_gap_s)) return "imu.timeout_s must not exceed timing.max_gap_s";
+  if (!(c.imu.batch_s < c.imu.timeout_s)) return "imu.batch_s must be below imu.timeout_s";
   if (!(c.gps.latency_s < t.history_s)) return "gps.latency_s must be below timing.history_s";
   return {};
 }

@@ -3,6 +3,7 @@
 // flow). An orchestrator of parts that each own one policy:
 //   TimeBase         the decision per sample's time (apply, drop, confirmed jump, gap, new base)
 //   Propagator       IMU hold and its timeout, Q, sub-steps (eqs. 6-11)
+//   ImuBatch         consecutive IMU intervals as one input: one predict per imu.batch_s
 //   ImuLeveller      the 3-D form of eq. 1: the specific force levelled, the yaw rate about the vertical
 //   GpsPolicy        usability, R, GST, epochs, plausibility of fixes and velocities
 //   CompassPolicy    one heading type per compass, the magnetic variation in force
@@ -28,6 +29,7 @@
 #include "usv_fusion/engine/gated_channel.hpp"
 #include "usv_fusion/engine/gps_policy.hpp"
 #include "usv_fusion/engine/history.hpp"
+#include "usv_fusion/engine/imu_batch.hpp"
 #include "usv_fusion/engine/imu_leveller.hpp"
 #include "usv_fusion/engine/initialiser.hpp"
 #include "usv_fusion/engine/measurement_time.hpp"
@@ -92,6 +94,7 @@ template <class Filter> class BasicFusionEngine {
   double time() const { return time_.time(); }
   const EngineCounters& counters() const { return counters_; }
   const EngineConfig& config() const { return cfg_; }
+  /// The filter, at time() or, while an IMU batch is pending, at that batch's start (state() is at time()).
   const Filter& filter() const { return filter_; }
   /// The magnetic variation used for the last magnetic heading, and where it came from.
   const MagneticVariation& magnetic_variation() const { return compass_.variation(); }
@@ -99,8 +102,9 @@ template <class Filter> class BasicFusionEngine {
   /// The state at the engine's time (the last sample's).
   NavState state() const;
 
-  /// The state predicted to t, leaving the engine unchanged; constant time. Earlier t: state().
-  /// Beyond timing.max_horizon_s past the last sample: the last state, flagged kNavStale.
+  /// The state predicted to t, leaving the engine unchanged; constant time. Earlier t: state();
+  /// t within 1 ns after the last sample: its state, stamped t. Beyond timing.max_horizon_s past
+  /// the last sample: the last state, flagged kNavStale.
   NavState state_at(double t) const;
 
  private:
@@ -131,15 +135,45 @@ template <class Filter> class BasicFusionEngine {
     const Input interval = propagator_.interval_input(s.t, u);
     if (auto drop = advance(s.t, std::nullopt, &interval)) return *drop;
     propagator_.hold(s.t, u);
-    if (initialised_) {
-      typename Past::Event e;
-      e.t = time();
-      e.interval = interval;
-      e.held = u;
-      history_.record(e);
-      history_.snapshot(time(), filter_, propagator_);
-    }
+    if (initialised_ && !batch_.pending()) record_imu(interval);  // predicted now, not batched
     return SampleOutcome::imu_used;
+  }
+
+  /// The filter moved to time() with the IMU input `interval`: the history's event and snapshot.
+  void record_imu(const Input& interval) {
+    typename Past::Event e;
+    e.t = time();
+    e.interval = interval;
+    e.held = propagator_.held();
+    history_.record(e);
+    history_.snapshot(time(), filter_, propagator_);
+  }
+
+  /// The pending IMU batch predicted: the filter at time(). False on a filter fault.
+  bool flush() {
+    if (!batch_.pending()) return true;
+    const Input u = batch_.input();
+    const double t0 = batch_.start();
+    batch_.clear();
+    if (!propagator_.predict(filter_, t0, time(), u)) return false;
+    record_imu(u);
+    return true;
+  }
+
+  /// The output path: f (a copy of the filter) predicted to t >= time() through the pending batch
+  /// and then the held reading, the held part in one step (as Propagator::predict_bounded). False on a fault.
+  bool predict_output(Filter& f, double t) const {
+    if (!batch_.pending()) return propagator_.predict_bounded(f, time(), t);
+    ImuBatch<Model> b = batch_;
+    const double t_held = propagator_.held_until(time(), t);
+    if (t_held > time()) b.add(time(), t_held - time(), propagator_.held());
+    return propagator_.predict_bounded(f, b.start(), t, b.input());
+  }
+
+  std::optional<SampleOutcome> filter_fault(double t) {
+    ++counters_.fault_reinits;
+    reinitialise(t);
+    return SampleOutcome::filter_faults;
   }
 
   SampleOutcome handle(const GpsNoise& s) {
@@ -235,13 +269,18 @@ template <class Filter> class BasicFusionEngine {
       case TimeDecision::apply: break;
     }
     if (initialised_ && t > time()) {
+      if (imu_interval && cfg_.imu.batch_s > 0.0 && propagator_.fresh(t)) {  // into the batch
+        if (batch_.pending() && t - batch_.start() > cfg_.imu.batch_s && !flush()) return filter_fault(t);
+        batch_.add(time(), t - time(), *imu_interval);
+        time_.commit(t);
+        return std::nullopt;
+      }
+      if (!flush()) return filter_fault(t);
       const bool ok = imu_interval ? propagator_.predict(filter_, time(), t, *imu_interval)
                                    : propagator_.predict(filter_, time(), t);
-      if (!ok) {
-        ++counters_.fault_reinits;
-        reinitialise(t);
-        return SampleOutcome::filter_faults;
-      }
+      if (!ok) return filter_fault(t);
+    } else if (!imu_interval && !flush()) {  // a measurement at the filter's time
+      return filter_fault(t);
     }
     time_.commit(t);
     return std::nullopt;
@@ -326,6 +365,7 @@ template <class Filter> class BasicFusionEngine {
     vel_channel_.clear();
     heading_channel_.clear();
     history_.clear();
+    batch_.clear();
     ++counters_.initialisations;
   }
 
@@ -340,6 +380,7 @@ template <class Filter> class BasicFusionEngine {
     init_.reset();
     measurement_time_.clear();
     history_.clear();
+    batch_.clear();
     return std::nullopt;
   }
 
@@ -352,6 +393,11 @@ template <class Filter> class BasicFusionEngine {
     return a;
   }
 
+  /// The state at time() (the pending batch predicted into a copy), stamped `stamp`.
+  NavState current(double stamp, AidingStatus a) const;
+  /// A state_at time this close after time() is time() (no prediction over a rounding).
+  static constexpr double kSameTimeS = 1e-9;
+
   NavState build(const Filter& f, double t, const AidingStatus& a) const {
     return builder_.template build<Model>(f.state(), f.covariance(), t, initialised_ ? &*plane_ : nullptr, a);
   }
@@ -360,6 +406,7 @@ template <class Filter> class BasicFusionEngine {
   Filter filter_;
   TimeBase time_;
   Propagator<Model> propagator_;
+  ImuBatch<Model> batch_;  // IMU intervals not yet predicted: the filter is at batch_.start() while pending
   ImuLeveller leveller_;
   GpsPolicy gps_;
   CompassPolicy compass_;
@@ -393,20 +440,27 @@ template <class Filter> void BasicFusionEngine<Filter>::push(const GpsNoise& s) 
 template <class Filter> void BasicFusionEngine<Filter>::push(const CompassHeading& s) { ++counters_[handle(s)]; }
 template <class Filter> NavState BasicFusionEngine<Filter>::state_at(double t) const {
   if (!initialised_ || !(t > time())) return state();
+  if (t - time() <= kSameTimeS) return current(t, aiding(t));  // a grid time's rounding: nothing to predict
   AidingStatus a = aiding(t);
-  if (t - time() > cfg_.timing.max_horizon_s) {
-    a.stale = true;
-    return build(filter_, t, a);
-  }
   Filter f = filter_;
-  if (!propagator_.predict_bounded(f, time(), t)) {
+  if (t - time() > cfg_.timing.max_horizon_s) {  // the state at time(), flagged
+    a.stale = true;
+    if (batch_.pending() && !predict_output(f, time())) f = filter_;
+    return build(f, t, a);
+  }
+  if (!predict_output(f, t)) {
     a.fault = true;
-    return build(filter_, time(), a);
+    return build(filter_, batch_.start_or(time()), a);  // the filter's own time
   }
   return build(f, t, a);
 }
-template <class Filter> NavState BasicFusionEngine<Filter>::state() const {
-  return build(filter_, time(), aiding(time()));
+template <class Filter> NavState BasicFusionEngine<Filter>::state() const { return current(time(), aiding(time())); }
+template <class Filter> NavState BasicFusionEngine<Filter>::current(double stamp, AidingStatus a) const {
+  if (!initialised_ || !batch_.pending()) return build(filter_, stamp, a);
+  Filter f = filter_;
+  if (predict_output(f, time())) return build(f, stamp, a);
+  a.fault = true;  // the batch could not be predicted: the state at the batch's start, flagged
+  return build(filter_, batch_.start(), a);
 }
 
 /// The product's engine: the paper's UKF on the paper's model with the IMU biases and the GPS

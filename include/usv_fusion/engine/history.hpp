@@ -7,7 +7,7 @@
 //   - every event that changed the filter since the oldest snapshot: IMU inputs, used
 //     measurements, resets.
 // fuse_late(): restore the newest snapshot at or before the measurement time, replay the events up
-// to it, apply the late measurement there (gated as usual), replay the rest, predict to now.
+// to it, apply the late measurement there (gated as usual), snapshot, replay the rest, predict to now.
 // Buffers are allocated once, at construction; replayed measurements are applied without a
 // second gate (they were accepted when they arrived).
 #include <Eigen/Core>
@@ -43,7 +43,8 @@ template <class Filter, class Model> class History {
 
   History(double window_s, bool enabled) : window_(window_s), enabled_(enabled) {
     if (!enabled_) return;
-    snaps_.resize(static_cast<std::size_t>(std::ceil(window_s / kSnapshotSpacingS)) + 4);
+    // Regular snapshots, and as many again after late measurements (at least kSnapshotSpacingS / 2 apart).
+    snaps_.resize(2 * static_cast<std::size_t>(std::ceil(window_s / kSnapshotSpacingS)) + 4);
     events_.resize(static_cast<std::size_t>(std::ceil(window_s * kMaxEventRateHz)) + 64);
   }
 
@@ -84,7 +85,10 @@ template <class Filter, class Model> class History {
     n_snaps_ = s;  // later snapshots are rebuilt by the replay
     for (; i < n_events_ && event(i).t <= t_late; ++i)
       if (!replay(f, p, t, event(i), i)) return LateResult::fault;
-    if (!p.predict(f, t, t_late)) return LateResult::fault;
+    // To t_late inside the next IMU event's interval: with that interval's input (an IMU batch's
+    // mean), so that the two parts of the split interval sum to what the live filter predicted.
+    const bool split_imu = i < n_events_ && event(i).kind == Kind::imu;
+    if (!(split_imu ? p.predict(f, t, t_late, event(i).interval) : p.predict(f, t, t_late))) return LateResult::fault;
     t = t_late;
     Event late;
     bool record_late = false;
@@ -94,6 +98,9 @@ template <class Filter, class Model> class History {
       insert(i, late);
       ++i;
     }
+    // The filter at t_late, so that a second measurement of the same epoch (RMC's velocity after
+    // GGA's position) replays from here, not from the snapshot before.
+    take_snapshot(t_late, f, p, base_ + i, kSnapshotSpacingS / 2);
     for (; i < n_events_; ++i)
       if (!replay(f, p, t, event(i), i)) return LateResult::fault;
     if (t_now > t && !p.predict(f, t, t_now)) return LateResult::fault;
@@ -102,7 +109,9 @@ template <class Filter, class Model> class History {
   }
 
  private:
-  static constexpr double kSnapshotSpacingS = 0.01;  // at most 100 snapshots per second
+  // At most 20 snapshots per second: each is a copy of the filter; a late fix replays at most
+  // 0.05 s more than with denser snapshots (IMU batches of imu.batch_s are one event each).
+  static constexpr double kSnapshotSpacingS = 0.05;
   static constexpr double kMaxEventRateHz = 1200.0;  // a 1 kHz IMU plus every other sensor
 
   struct Snapshot {
@@ -145,8 +154,9 @@ template <class Filter, class Model> class History {
     return false;
   }
 
-  void take_snapshot(double t, const Filter& f, const Prop& p, std::uint64_t first_event) {
-    if (n_snaps_ > 0 && t - snap(n_snaps_ - 1).t < kSnapshotSpacingS) return;
+  void take_snapshot(double t, const Filter& f, const Prop& p, std::uint64_t first_event,
+                     double spacing = kSnapshotSpacingS) {
+    if (n_snaps_ > 0 && t - snap(n_snaps_ - 1).t < spacing) return;
     if (n_snaps_ == snaps_.size()) drop_oldest_snapshot();
     Snapshot& s = snap(n_snaps_++);
     s.t = t;

@@ -72,19 +72,24 @@ template <class Model> class Propagator {
 
   /// The output path: the held part in one step, the rest in one step.
   template <class Filter> bool predict_bounded(Filter& f, double t0, double t1) const {
+    return predict_bounded(f, t0, t1, held_);
+  }
+  /// The same with input u over the held part.
+  template <class Filter> bool predict_bounded(Filter& f, double t0, double t1, const Input& u) const {
     const double t_held = held_until(t0, t1);
-    if (t_held > t0 && f.predict(t_held - t0, with_decay(held_, t_held - t0),
-                                 Model::process_noise(t_held - t0, with_imu_)) != FilterStatus::ok)
+    if (t_held > t0 &&
+        f.predict(t_held - t0, with_decay(u, t_held - t0), Model::process_noise(t_held - t0, with_imu_)) != FilterStatus::ok)
       return false;
     return predict_without_imu(f, t1 - t_held);
   }
 
- private:
-  /// The end of the span's part that the held reading may drive.
+  /// The end of the span [t0, t1]'s part that the held reading may drive.
   double held_until(double t0, double t1) const {
     if (!have_) return t0;
     return std::clamp(last_t_ + timeout_, t0, t1);
   }
+
+ private:
 
   template <class Filter> bool predict_without_imu(Filter& f, double dt) const {
     if (!(dt > 0.0)) return true;
