@@ -37,7 +37,7 @@ struct LineScenario {
   }
 
   /// A GGA-like fix received at t_rx of the truth at t plus offset (metres east, north).
-  GpsFix fix(double t_rx, double t, Eigen::Vector2d offset = Eigen::Vector2d::Zero()) const {
+  GpsFix fix(double t_rx, double t, const Eigen::Vector2d& offset = Eigen::Vector2d::Zero()) const {
     const LatLon ll = plane().from_en(truth_en(t) + offset);
     GpsFix f;
     f.t = t_rx;

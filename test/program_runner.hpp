@@ -4,7 +4,7 @@
 // file-size limit and extra environment, and a watchdog that kills a hung program (a hang is a
 // failure with a reason, not a stuck test run).
 #include <fcntl.h>
-#include <signal.h>
+#include <csignal>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -82,6 +82,7 @@ inline Run run_program(const std::filesystem::path& program, const std::vector<s
   std::vector<std::string> argv_s{program.string()};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(argv_s.size() + 1);
   for (auto& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
 

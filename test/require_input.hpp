@@ -21,14 +21,14 @@ inline bool require_all_inputs() {
 
 /// Skip (or, under USV_FUSION_REQUIRE_ALL=1, fail) the current test unless `present`; `reason` is
 /// streamed into the message (e.g. "nmea_dump not built at " << path).
+// NOLINTBEGIN(bugprone-macro-parentheses): `reason` is a stream expression ("text" << value)
 #define USV_FUSION_REQUIRE_INPUT(present, reason)                                                        \
   do {                                                                                                   \
     if (!(present)) {                                                                                    \
-      if (::usv_fusion::test::require_all_inputs()) {                                                    \
+      if (::usv_fusion::test::require_all_inputs())                                                      \
         GTEST_FAIL() << "missing test input (USV_FUSION_REQUIRE_ALL=1, so this fails): " << reason;      \
-      } else {                                                                                           \
-        GTEST_SKIP() << "missing test input, skipping: " << reason                                       \
-                     << " (set USV_FUSION_REQUIRE_ALL=1 to make this a failure)";                        \
-      }                                                                                                  \
+      GTEST_SKIP() << "missing test input, skipping: " << reason                                         \
+                   << " (set USV_FUSION_REQUIRE_ALL=1 to make this a failure)";                          \
     }                                                                                                    \
   } while (0)
+// NOLINTEND(bugprone-macro-parentheses)

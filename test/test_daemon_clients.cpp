@@ -18,7 +18,7 @@ using namespace daemon_test;
 namespace {
 
 /// A daemon playing 3 minutes of scenario 1 from a log at real time, acquiring at once.
-std::unique_ptr<Daemon> live_daemon(const Scratch& dir, std::vector<std::string> extra) {
+std::unique_ptr<Daemon> live_daemon(const Scratch& dir, const std::vector<std::string>& extra) {
   if (!fs::exists(dir / "in.log")) write_log((dir / "in.log").string(), scenario_records(180.0));
   const std::string src = "log:" + (dir / "in.log").string();
   std::vector<std::string> args = {"--gps", src, "--compass", src, "--imu", src, "--autostart"};
@@ -180,7 +180,7 @@ TEST(DaemonClients, MalformedAndUnauthenticatedCommandsGetExactlyOneReplyEach) {
   // A 100 KiB line without a line end is not buffered: one ERR too_long when it ends.
   Conn big;
   ASSERT_TRUE(big.connect(d->port()));
-  ASSERT_TRUE(big.send_raw(std::string(100 * 1024, 'x')));
+  ASSERT_TRUE(big.send_raw(std::string(std::size_t{100} * 1024, 'x')));
   ASSERT_TRUE(big.send_raw("\n"));
   EXPECT_EQ(big.line(10.0), "ERR too_long");
   EXPECT_EQ(big.command("AUTH proto-token-5d1c0e7a9b"), "OK authenticated");

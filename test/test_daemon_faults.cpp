@@ -136,7 +136,7 @@ TEST(DaemonFaults, GarbageAndOversizedLinesAreCountedAndGoodLinesSurvive) {
 
   // 256 KiB of random bytes (any value), then good lines: all of them are still decoded.
   std::mt19937 rng(9);
-  std::string noise(256 * 1024, '\0');
+  std::string noise(std::size_t{256} * 1024, '\0');
   for (auto& ch : noise) ch = static_cast<char>(rng() & 0xFF);
   compass.write(noise);
   const int before = good;
@@ -263,7 +263,7 @@ TEST(DaemonFaults, RealtimeRefusedFallsBackToNormalSchedulingWithAWarning) {
   std::vector<std::string> prefix = {"/usr/bin/prlimit", "--rtprio=0", "--memlock=0"};
   if (::geteuid() == 0)
     for (const char* a : {"/usr/bin/setpriv", "--bounding-set=-sys_nice,-ipc_lock", "--inh-caps=-sys_nice,-ipc_lock"})
-      prefix.push_back(a);
+      prefix.emplace_back(a);
   Daemon d(dir, {"--gps", src, "--compass", src, "--imu", src, "--autostart"}, prefix);
   ASSERT_TRUE(d.ready()) << d.process().err();
   ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "imu"), "lines") > 50; }, 20)) << "it still works";

@@ -46,6 +46,7 @@ TEST(DaemonFlood, TwentyThousandSentencesPerSecondAreAllAccountedFor) {
   std::uint64_t written[3] = {}, bytes[3] = {};
   double elapsed[3] = {};
   std::vector<std::thread> writers;
+  writers.reserve(3);
   const double t_begin = mono_s() + 0.05;
   for (int k = 0; k < 3; ++k)
     writers.emplace_back([&, k] {

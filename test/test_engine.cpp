@@ -37,7 +37,7 @@ EngineConfig datum_config(const LineScenario& sc) {
   return c;
 }
 
-GpsFix fix_at(const LineScenario& sc, double t, Eigen::Vector2d offset = Eigen::Vector2d::Zero()) {
+GpsFix fix_at(const LineScenario& sc, double t, const Eigen::Vector2d& offset = Eigen::Vector2d::Zero()) {
   return sc.fix(t, t, offset);
 }
 

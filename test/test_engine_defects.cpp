@@ -107,7 +107,7 @@ TEST(EngineDefects, DeadReckonedFixesAreNeverFused) {
   FusionEngine e(datum_config(sc));
   nmea::SampleDecoder d;
   nmea::SentenceWriter w;
-  auto epoch = [&](double t, int quality, char mode, Eigen::Vector2d offset) {
+  auto epoch = [&](double t, int quality, char mode, const Eigen::Vector2d& offset) {
     const LatLon ll = sc.plane().from_en(sc.truth_en(t) + offset);
     nmea::GgaData g;
     g.utc_s = 36000.0 + t;

@@ -41,7 +41,7 @@ int run(const std::string& args, const fs::path& err) {
 
 /// Five simulated minutes of scenario 1 as a timestamped log, with corrupt lines mixed in.
 fs::path make_log(int* corrupt_lines) {
-  const fs::path log = scratch("in.log");
+  fs::path log = scratch("in.log");
   std::ofstream out(log, std::ios::binary);
   LogWriter w(out);
   w.comment("fuse_log test: scenario 1, seed 3, first 300 s");

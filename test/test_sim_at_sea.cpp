@@ -582,7 +582,7 @@ TEST(SimAtSea, SurveyIsAThirtyMinuteLawnMowerOnOpenWaterOffTheIsleOfWight) {
     const Eigen::Vector2d a = plane.to_en(sc.waypoints[i]), b = plane.to_en(sc.waypoints[i + 1]);
     EXPECT_NEAR(std::abs(b.y() - a.y()), 850.0, 1.0);  // N-S lines of 850 m
     EXPECT_NEAR(b.x(), a.x(), 0.5);
-    EXPECT_NEAR(a.x(), 99.7 * static_cast<double>(i / 2), 1.0);  // 100 m apart
+    EXPECT_NEAR(a.x(), 99.7 * (static_cast<double>(i) / 2.0), 1.0);  // 100 m apart (i is even)
   }
   for (const auto& w : sc.waypoints) {  // Sandown Bay, the box of docs/scenarios.md
     EXPECT_GE(w.lat_deg, 50.640);

@@ -87,6 +87,7 @@ TEST(SimSensors, GpsGaussMarkovComponentHasItsStdAndCorrelationTime) {
   p.markov_tau_s = 30.0;
   GpsModel gps(p, 5);
   std::vector<double> x;
+  x.reserve(200000);
   for (int i = 0; i < 200000; ++i) x.push_back(gps.measure(moving(i, 0.0), 1.0).error_en.x());
   Moments m;
   for (double v : x) m.add(v);

@@ -47,7 +47,7 @@ template <class Filter> int outage_run(Filter& f, double seconds, double accel_p
   using Model = UsvModel<Scalar>;
   const Scalar dt = Scalar(0.02);
   const auto Q = Model::process_noise(dt, Scalar(accel_psd), Scalar(yaw_rate_psd));
-  const int n = static_cast<int>(seconds / 0.02 + 0.5);
+  const int n = static_cast<int>(std::lround(seconds / 0.02));
   int not_ok = 0;
   *bad_P_steps = 0;
   for (int k = 0; k < n; ++k) {

@@ -11,7 +11,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
-#include <signal.h>
+#include <csignal>
 #include <spawn.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
@@ -33,7 +33,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+extern char** environ;  // NOLINT(readability-redundant-declaration): <unistd.h> has it only under _GNU_SOURCE
 
 namespace daemon_test {
 
@@ -117,6 +117,7 @@ class Process {
     posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     std::vector<char*> args;
+    args.reserve(argv.size() + 1);
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
     const int rc = posix_spawn(&pid_, args[0], &fa, nullptr, args.data(), environ);
@@ -138,7 +139,7 @@ class Process {
     }
     return true;
   }
-  void signal(int sig) {
+  void signal(int sig) {  // NOLINT(readability-make-member-function-const): it acts on the process
     if (pid_ > 0 && !exited_) ::kill(pid_, sig);
   }
   /// Waits up to timeout_s; the exit code, or -1 (still running / killed by a signal).
@@ -203,7 +204,7 @@ class PtySensor {
 
   /// Waits (up to 5 s) until the reader has consumed what was written. The input queue must stay
   /// empty for 50 ms: bytes still in the pty's flip buffer are not counted by FIONREAD yet.
-  bool drained(double timeout_s = 5.0) {
+  bool drained(double timeout_s = 5.0) {  // NOLINT(readability-make-member-function-const): reads the pty
     const double end = mono_s() + timeout_s;
     double empty_since = -1.0;
     while (mono_s() < end) {
@@ -219,7 +220,7 @@ class PtySensor {
   }
 
   /// Writes all bytes (blocking).
-  void write(std::string_view bytes) {
+  void write(std::string_view bytes) {  // NOLINT(readability-make-member-function-const): writes the pty
     std::size_t off = 0;
     while (off < bytes.size()) {
       const ssize_t n = ::write(master_, bytes.data() + off, bytes.size() - off);
@@ -272,7 +273,7 @@ class Conn {
   }
   int fd() const { return fd_; }
 
-  bool send_raw(std::string_view s) {
+  bool send_raw(std::string_view s) {  // NOLINT(readability-make-member-function-const): writes the socket
     std::size_t off = 0;
     while (off < s.size()) {
       const ssize_t n = ::send(fd_, s.data() + off, s.size() - off, MSG_NOSIGNAL);
@@ -356,20 +357,20 @@ class Conn {
 /// usv_fusiond as a child process, listening on a free loopback port.
 class Daemon {
  public:
-  Daemon(const Scratch& dir, std::vector<std::string> args, std::vector<std::string> prefix = {}, std::string name = "daemon",
+  Daemon(const Scratch& dir, std::vector<std::string> args, std::vector<std::string> prefix = {}, const std::string& name = "daemon",
          bool status_off = true)
       : port_file_(dir / (name + ".port")) {
     std::vector<std::string> argv = std::move(prefix);
     argv.push_back(daemon_exe().string());
     if (std::find(args.begin(), args.end(), "--listen") == args.end()) {
-      argv.push_back("--listen");
-      argv.push_back("127.0.0.1:0");
+      argv.emplace_back("--listen");
+      argv.emplace_back("127.0.0.1:0");
     }
-    argv.push_back("--port-file");
+    argv.emplace_back("--port-file");
     argv.push_back(port_file_.string());
     if (status_off) {
-      argv.push_back("--status");
-      argv.push_back("off");
+      argv.emplace_back("--status");
+      argv.emplace_back("off");
     }
     for (auto& a : args) argv.push_back(a);
     ok_ = proc_.start(argv, dir / (name + ".out"), dir / (name + ".err"));

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+extern char** environ;  // NOLINT(readability-redundant-declaration): <unistd.h> has it only under _GNU_SOURCE
 
 namespace usv_fusion::io {
 
