@@ -440,14 +440,13 @@ template <class Filter> void BasicFusionEngine<Filter>::push(const GpsNoise& s) 
 template <class Filter> void BasicFusionEngine<Filter>::push(const CompassHeading& s) { ++counters_[handle(s)]; }
 template <class Filter> NavState BasicFusionEngine<Filter>::state_at(double t) const {
   if (!initialised_ || !(t > time())) return state();
-  if (t - time() <= kSameTimeS) return current(t, aiding(t));  // a grid time's rounding: nothing to predict
   AidingStatus a = aiding(t);
-  Filter f = filter_;
+  if (t - time() <= kSameTimeS) return current(t, a);  // a grid time's rounding: nothing to predict
   if (t - time() > cfg_.timing.max_horizon_s) {  // the state at time(), flagged
     a.stale = true;
-    if (batch_.pending() && !predict_output(f, time())) f = filter_;
-    return build(f, t, a);
+    return current(t, a);
   }
+  Filter f = filter_;
   if (!predict_output(f, t)) {
     a.fault = true;
     return build(filter_, batch_.start_or(time()), a);  // the filter's own time

@@ -90,7 +90,6 @@ template <class Model> class Propagator {
   }
 
  private:
-
   template <class Filter> bool predict_without_imu(Filter& f, double dt) const {
     if (!(dt > 0.0)) return true;
     return f.predict(dt, with_decay(Model::zero_motion_input(f.state()), dt), Model::process_noise(dt, without_imu_)) ==

@@ -220,7 +220,7 @@ template <class Model> class Ukf {
     const Eigen::Matrix<Scalar, kN, M> C = Pp * H.transpose();
     typename Meas::Cov S = H * C + R;
     correct<Meas>(z, mu, S, C, gate_nis, res, Pp);
-    if (pending_ > 0 && res.status != FilterStatus::ok) {  // nothing committed: the prior is
+    if (pending_ > 0 && res.status != FilterStatus::ok) {  // nothing was committed: store the prior
       if (const FilterStatus st = commit(x_, Pm); st != FilterStatus::ok)
         return fail(res, abandon(st));  // the prior itself is not usable: back to the last factorisation
     }

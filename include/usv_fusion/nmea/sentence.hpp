@@ -68,7 +68,7 @@ inline constexpr std::array<std::uint8_t, 256> kSentenceClass = make_sentence_cl
 /// Byte-parallel tests (exact as "any byte" tests; the per-byte flags may overcount).
 constexpr bool ordinary8(std::uint64_t x) {
   constexpr std::uint64_t k1 = 0x0101010101010101ULL, kHi = 0x8080808080808080ULL;
-  auto has_zero = [](std::uint64_t v) { return (v - 0x0101010101010101ULL) & ~v & 0x8080808080808080ULL; };
+  auto has_zero = [](std::uint64_t v) { return (v - k1) & ~v & kHi; };
   const std::uint64_t below = (x - k1 * 0x20) & ~x;   // a byte < 0x20 (among bytes < 0x80)
   const std::uint64_t above = (x + k1 * 0x01) | x;    // a byte > 0x7E
   const std::uint64_t special = has_zero(x ^ (k1 * '*')) | has_zero(x ^ (k1 * '$')) | has_zero(x ^ (k1 * '!'));
