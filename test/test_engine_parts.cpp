@@ -403,7 +403,7 @@ TEST(NavStateBuilder, FlagsAndValues) {
   Model::State x = Model::State::Zero();
   x[Model::PX] = 10.0;
   x[Model::THETA] = M_PI / 2;  // north
-  const Model::StateCov P = Model::StateCov::Identity() * 4.0;
+  const NavCovariance P = NavCovariance::Identity() * 4.0;
   const LocalTangentPlane plane(50.8, -1.3);
   AidingStatus a;
   a.gps_used_t = 9.0;

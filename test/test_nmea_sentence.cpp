@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <usv_fusion/nmea/fields.hpp>
 #include <usv_fusion/nmea/messages.hpp>
@@ -276,6 +277,52 @@ TEST(Sentence, PeekAddressReadsTalkerAndTypeOfAFailedSentence) {
   Sentence s;
   for (const char* unreadable : {"garbage", ",1.7,-30.40,M,*7D", "$", "$GP,1*00", "$gpgga,1*00", "$GPG\x01GA,1*00", ""})
     EXPECT_FALSE(peek_address(unreadable, s)) << unreadable;
+}
+
+// split_fields (eight bytes at a time) against a byte-by-byte split, on random texts of commas
+// and other bytes (all 256 values) of every length to 120, with too many fields among them.
+TEST(Sentence, SplitFieldsEqualsAByteSplit) {
+  std::mt19937 rng(7);
+  int too_many = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::string text(static_cast<std::size_t>(trial % 121), 'x');
+    const unsigned comma_every = 1 + static_cast<unsigned>(trial % 9);
+    for (char& c : text) c = rng() % comma_every == 0 ? ',' : static_cast<char>(rng() % 256);
+    std::vector<std::string_view> expected;
+    std::size_t begin = 0;
+    for (std::size_t i = 0; i <= text.size(); ++i)
+      if (i == text.size() || text[i] == ',') {
+        expected.emplace_back(text.data() + begin, i - begin);
+        begin = i + 1;
+      }
+    Fields f;
+    const Error e = split_fields(text, f);
+    if (expected.size() > kMaxFields) {
+      ++too_many;
+      EXPECT_EQ(e, Error::too_many_fields) << trial;
+      continue;
+    }
+    ASSERT_EQ(e, Error::none) << trial;
+    ASSERT_EQ(f.size(), expected.size()) << trial;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_EQ(f[i].data(), expected[i].data()) << trial << " " << i;
+      EXPECT_EQ(f[i].size(), expected[i].size()) << trial << " " << i;
+    }
+  }
+  EXPECT_GT(too_many, 500);
+  // The word test itself, for every byte value at every position.
+  for (int pos = 0; pos < 8; ++pos)
+    for (int v = 0; v < 256; ++v) {
+      unsigned char b[8] = {',', 'P', ',', 0x80, 0xAC, '.', 0x2B, 0x2D};
+      b[pos] = static_cast<unsigned char>(v);
+      std::uint64_t w = 0;
+      std::memcpy(&w, b, 8);
+      const std::uint64_t m = detail::bytes_equal8(w, ',');
+      for (int k = 0; k < 8; ++k) {
+        const std::uint64_t flag = (w >> (8 * k)) & 0xFF;  // (the word as the host reads it)
+        EXPECT_EQ((m >> (8 * k)) & 0xFF, flag == ',' ? 0x80u : 0u) << pos << " " << v << " " << k;
+      }
+    }
 }
 
 // The checksum loop's 8-byte test (detail::ordinary8) agrees with the byte classes for every byte

@@ -443,6 +443,10 @@ TEST(PerfEquivalenceInterval, ReadingTheCovarianceChangesNothing) {
     const Gm::StateCov P = b.covariance();  // b is read every step, a never between updates
     ASSERT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0);
     ASSERT_GT(P.ldlt().vectorD().minCoeff(), 0.0);
+    // The output's block, formed alone, is covariance()'s block exactly (pending or not).
+    ASSERT_EQ(b.covariance_block<5>(), (P.topLeftCorner<5, 5>().eval()));
+    ASSERT_EQ(b.covariance_block<Gm::kStateDim - Gm::kLinearTail>(),
+              (P.topLeftCorner<Gm::kStateDim - Gm::kLinearTail, Gm::kStateDim - Gm::kLinearTail>().eval()));
     if (s.update == 2) {  // position updates only: up to 4 predicts stay pending
       apply_update<Gm>(a, s);
       apply_update<Gm>(b, s);

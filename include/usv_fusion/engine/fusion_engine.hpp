@@ -19,6 +19,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <variant>
 
 #include "usv_fusion/angles.hpp"
@@ -59,6 +61,10 @@ template <class Filter> Filter make_filter(const EngineConfig& c) {
     return Filter();
   }
 }
+template <class Filter, class = void> struct has_covariance_block : std::false_type {};
+template <class Filter>
+struct has_covariance_block<Filter, std::void_t<decltype(std::declval<const Filter&>().template covariance_block<5>())>>
+    : std::true_type {};
 }  // namespace detail
 
 /// Filter: Ukf<M> or Ekf<M> with M = UsvBiasModel<double> (the product) or the paper's UsvModel<double>.
@@ -399,7 +405,15 @@ template <class Filter> class BasicFusionEngine {
   static constexpr double kSameTimeS = 1e-9;
 
   NavState build(const Filter& f, double t, const AidingStatus& a) const {
-    return builder_.template build<Model>(f.state(), f.covariance(), t, initialised_ ? &*plane_ : nullptr, a);
+    return builder_.template build<Model>(f.state(), nav_covariance(f), t, initialised_ ? &*plane_ : nullptr, a);
+  }
+  /// The output's block of P: of the sigma points' head alone when the filter can (Ukf::covariance_block).
+  static NavCovariance nav_covariance(const Filter& f) {
+    if constexpr (detail::has_covariance_block<Filter>::value) {
+      return f.template covariance_block<5>();
+    } else {
+      return f.covariance().template topLeftCorner<5, 5>();
+    }
   }
 
   EngineConfig cfg_;

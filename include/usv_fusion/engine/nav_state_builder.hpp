@@ -24,10 +24,13 @@ class NavStateBuilder {
  public:
   explicit NavStateBuilder(const EngineConfig& c) : gps_timeout_(c.gps.timeout_s), compass_timeout_(c.compass.timeout_s) {}
 
-  /// NavState of (x, P) at time t; only t is set when there is no plane (not initialised).
+  /// NavState of x and P, the covariance of its first five states, at time t; only t is set
+  /// when there is no plane (not initialised).
   template <class Model>
-  NavState build(const typename Model::State& x, const typename Model::StateCov& P, double t,
-                 const LocalTangentPlane* plane, const AidingStatus& a) const {
+  NavState build(const typename Model::State& x, const NavCovariance& P, double t, const LocalTangentPlane* plane,
+                 const AidingStatus& a) const {
+    static_assert(Model::PX == 0 && Model::PY == 1 && Model::VX == 2 && Model::VY == 3 && Model::THETA == 4,
+                  "NavCovariance is the block of [px, py, vx, vy, theta]");
     NavState s;
     s.t = t;
     if (!plane) return s;
@@ -47,7 +50,7 @@ class NavStateBuilder {
     s.vn_mps = x[Model::VY];
     s.yaw_rad = wrap_pi(x[Model::THETA]);
     s.heading_deg = yaw_to_heading_deg(s.yaw_rad);
-    s.covariance = P.template topLeftCorner<5, 5>();
+    s.covariance = P;
     if constexpr (Model::kHasImuBias) {
       s.accel_bias_mps2 = Eigen::Vector2d(x[Model::BAX], x[Model::BAY]);
       s.yaw_rate_bias_rps = x[Model::BW];

@@ -39,6 +39,27 @@ bool gate_innovation(const typename Meas::Vector& z, const typename Meas::Vector
   return true;
 }
 
+/// X = S^-1 B from S's factor (L L' = S), by forward and back substitution over B's rows: for the
+/// small fixed sizes of a measurement, where Eigen's LLT::solve of a matrix takes its blocked
+/// dynamic-size path.
+template <class Cov, class B>
+Eigen::Matrix<typename B::Scalar, B::RowsAtCompileTime, B::ColsAtCompileTime> solve_factored(const Eigen::LLT<Cov>& llt,
+                                                                                           const B& b) {
+  constexpr int M = Cov::RowsAtCompileTime;
+  static_assert(M == B::RowsAtCompileTime, "solve_factored: B needs S's rows");
+  const Cov& L = llt.matrixLLT();  // L in the lower triangle
+  Eigen::Matrix<typename B::Scalar, B::RowsAtCompileTime, B::ColsAtCompileTime> x = b;
+  for (int r = 0; r < M; ++r) {  // L y = b
+    for (int c = 0; c < r; ++c) x.row(r) -= L(r, c) * x.row(c);
+    x.row(r) /= L(r, r);
+  }
+  for (int r = M - 1; r >= 0; --r) {  // L' x = y
+    for (int c = r + 1; c < M; ++c) x.row(r) -= L(c, r) * x.row(c);
+    x.row(r) /= L(r, r);
+  }
+  return x;
+}
+
 /// The inputs every update checks first: z, R finite and the gate a number.
 template <class Vec, class Mat, class Scalar> bool update_inputs_finite(const Vec& z, const Mat& R, Scalar gate_nis) {
   return z.allFinite() && R.allFinite() && !std::isnan(gate_nis);

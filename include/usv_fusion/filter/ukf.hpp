@@ -127,6 +127,17 @@ template <class Model> class Ukf {
     detail::symmetrise(P);
     return P;
   }
+  /// The top-left K x K block of covariance(), K <= the sigma-point (head) states, without forming
+  /// the rest: with predicts pending, only that block's sums over the carried points (the output's
+  /// [p, v, theta] block; equal to covariance()'s, test_ukf.cpp).
+  template <int K> Eigen::Matrix<Scalar, K, K> covariance_block() const {
+    static_assert(K >= 1 && K <= kHead, "covariance_block: K must be within the head states");
+    if (pending_ == 0) return P_.template topLeftCorner<K, K>();
+    SetMatrix Rf;
+    sigma_residuals<Model>(Y_, x_, Rf);
+    const Eigen::Matrix<Scalar, kSet, K> Rt = Rf.template topRows<K>().transpose();
+    return head_block<K>(Rt, wh_.wc.asDiagonal() * Rt);
+  }
   /// Predicts since the last factorisation of P (0 .. covariance_interval - 1).
   int pending_predicts() const { return pending_; }
   const Params& params() const { return params_; }
@@ -217,7 +228,7 @@ template <class Model> class Ukf {
     const StateCov& Pp = pending_ > 0 ? Pm : P_;
     const Eigen::Matrix<Scalar, M, kN> H = Meas::H();
     const typename Meas::Vector mu = Meas::h(x_);
-    const Eigen::Matrix<Scalar, kN, M> C = Pp * H.transpose();
+    const Eigen::Matrix<Scalar, kN, M> C = Pp.lazyProduct(H.transpose());
     typename Meas::Cov S = H * C + R;
     correct<Meas>(z, mu, S, C, gate_nis, res, Pp);
     if (pending_ > 0 && res.status != FilterStatus::ok) {  // nothing was committed: store the prior
@@ -258,17 +269,11 @@ template <class Model> class Ukf {
   /// fixed-size product (R diag(wc)) R', r_i = the head of Y_i (-) x_; with a linear tail, the tail
   /// exact and the head-tail block by the statistical linearisation A = D L_hh^-1 (see the file comment).
   void form_covariance(StateCov& P) const {
-    // Stored transposed (point by row): the sums over the points run down contiguous columns.
     SetMatrix Rf;
     sigma_residuals<Model>(Y_, x_, Rf);
     const Eigen::Matrix<Scalar, kSet, kHead> Rt = Rf.template topRows<kHead>().transpose();
     const Eigen::Matrix<Scalar, kSet, kHead> Rwt = wh_.wc.asDiagonal() * Rt;
-    Eigen::Matrix<Scalar, kHead, kHead> Phh = Qacc_.template topLeftCorner<kHead, kHead>();
-    for (int c = 0; c < kHead; ++c) {  // lower triangle, mirrored: symmetric by construction
-      Phh(c, c) += Rwt.col(c).dot(Rt.col(c));
-      for (int r = c + 1; r < kHead; ++r) Phh(c, r) = Phh(r, c) += Rwt.col(r).dot(Rt.col(c));
-    }
-    P.template topLeftCorner<kHead, kHead>() = Phh;
+    P.template topLeftCorner<kHead, kHead>() = head_block<kHead>(Rt, Rwt);
     if constexpr (kTail > 0) {
       // D: columns wc gamma (Y+ - Y-), C = D L_hh', A = C P_hh^-1 = D L_hh^-1. Each point's residual
       // from the mean, not the pair's own difference: with a heading spread over pi the pair's
@@ -288,6 +293,20 @@ template <class Model> class Ukf {
           phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal() +
           Qacc_.template bottomRightCorner<kTail, kTail>();
     }
+  }
+
+  /// The top-left K x K of the head block, sum_i wc_i r_i r_i' + Q, from the carried points'
+  /// residuals stored transposed (point by row: the sums run down contiguous columns), Rt, and
+  /// diag(wc) Rt.
+  template <int K>
+  Eigen::Matrix<Scalar, K, K> head_block(const Eigen::Matrix<Scalar, kSet, K>& Rt,
+                                         const Eigen::Matrix<Scalar, kSet, K>& Rwt) const {
+    Eigen::Matrix<Scalar, K, K> B = Qacc_.template topLeftCorner<K, K>();
+    for (int c = 0; c < K; ++c) {  // lower triangle, mirrored: symmetric by construction
+      B(c, c) += Rwt.col(c).dot(Rt.col(c));
+      for (int r = c + 1; r < K; ++r) B(c, r) = B(r, c) += Rwt.col(r).dot(Rt.col(c));
+    }
+    return B;
   }
 
   /// The pending predicts' P formed and factored (commit); on a fault, back to the last factorisation.
@@ -324,10 +343,11 @@ template <class Model> class Ukf {
                const Eigen::Matrix<Scalar, kN, Meas::kDim>& C, Scalar gate_nis, Res& res, const StateCov& prior) {
     Eigen::LLT<typename Meas::Cov> llt;
     if (!detail::gate_innovation<Meas>(z, mu, S, gate_nis, res, llt)) return res;
-    // K = C S^-1 (eq. 22), computed as (S^-1 C')'.
-    const Eigen::Matrix<Scalar, kN, Meas::kDim> K = llt.solve(C.transpose()).transpose();
+    // K = C S^-1 (eq. 22), computed as (S^-1 C')' with the factor of S (detail::solve_factored).
+    const Eigen::Matrix<Scalar, kN, Meas::kDim> K = detail::solve_factored(llt, C.transpose()).transpose();
     const State m = Model::add(x_, K * res.innovation);            // eq. 23
-    StateCov P = prior - K * S * K.transpose();                     // eq. 24
+    StateCov P = prior;                                             // eq. 24
+    P.noalias() -= (K * S).lazyProduct(K.transpose());  // (coefficient-wise: Eigen's GEMM for 10 x 10 is slower)
     res.status = commit(m, P);
     return res;
   }

@@ -74,6 +74,12 @@ constexpr bool ordinary8(std::uint64_t x) {
   const std::uint64_t special = has_zero(x ^ (k1 * '*')) | has_zero(x ^ (k1 * '$')) | has_zero(x ^ (k1 * '!'));
   return (((below | above) & kHi) | special) == 0;
 }
+/// 0x80 in each byte of x that equals c, 0 in the others (exact per byte, unlike has_zero above).
+constexpr std::uint64_t bytes_equal8(std::uint64_t x, unsigned char c) {
+  constexpr std::uint64_t k7f = 0x7F7F7F7F7F7F7F7FULL;
+  const std::uint64_t y = x ^ (0x0101010101010101ULL * c);
+  return ~(((y & k7f) + k7f) | y | k7f);
+}
 constexpr bool is_upper_alnum(char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); }
 /// The address (talker + type, or 'P' + manufacturer code) of a sentence starting with out.start.
 inline Error parse_address(std::string_view address, Sentence& out) {
@@ -186,15 +192,23 @@ inline Error split_fields(std::string_view data, Fields& out) {
   const char* p = data.data();
   const char* const end = p + data.size();
   const char* begin = p;
-  for (;; ++p) {
-    if (p == end || *p == ',') {
-      if (out.n == kMaxFields) return Error::too_many_fields;
-      out.f[out.n++] = Fields::Ref{begin, static_cast<std::size_t>(p - begin)};
-      if (p == end) break;
-      begin = p + 1;
-    }
+  auto field = [&](const char* stop) {  // the field [begin, stop); false when there are too many
+    if (out.n == kMaxFields) return false;
+    out.f[out.n++] = Fields::Ref{begin, static_cast<std::size_t>(stop - begin)};
+    begin = stop + 1;
+    return true;
+  };
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && (defined(__GNUC__) || defined(__clang__))
+  // Eight bytes at a time: the commas of a word by their flags, lowest address first.
+  for (std::uint64_t x = 0; end - p >= 8; p += 8) {
+    std::memcpy(&x, p, 8);
+    for (std::uint64_t m = detail::bytes_equal8(x, ','); m != 0; m &= m - 1)
+      if (!field(p + (__builtin_ctzll(m) >> 3))) return Error::too_many_fields;
   }
-  return Error::none;
+#endif
+  for (; p != end; ++p)
+    if (*p == ',' && !field(p)) return Error::too_many_fields;
+  return field(end) ? Error::none : Error::too_many_fields;
 }
 
 }  // namespace usv_fusion::nmea
