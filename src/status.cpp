@@ -124,6 +124,7 @@ json engine_json(const usv_fusion::EngineCounters& c) {
   j["time_resets"] = c.time_resets;
   j["gap_reinits"] = c.gap_reinits;
   j["fault_reinits"] = c.fault_reinits;
+  j["late_faults"] = c.late_faults;
   j["initialisations"] = c.initialisations;
   return j;
 }

@@ -86,10 +86,6 @@ class LocalTangentPlane {
     r_ << -so, co, 0.0,
           -sl * co, -sl * so, cl,
           cl * co, cl * so, sl;
-    // The datum surface's principal curvatures: prime vertical (east) and meridian (north).
-    const double n0 = wgs84_prime_vertical_radius(sl);
-    inv_rn_ = 1.0 / (n0 + h0_m);
-    inv_rm_ = 1.0 / (n0 * (1.0 - wgs84::kE2) / (1.0 - wgs84::kE2 * sl * sl) + h0_m);
   }
 
   double lat0_deg() const { return lat0_; }
@@ -120,9 +116,8 @@ class LocalTangentPlane {
   LatLon from_en(const Eigen::Vector2d& en) const {
     const Eigen::Vector3d base = origin_ + r_.transpose() * Eigen::Vector3d(en.x(), en.y(), 0.0);
     const Eigen::Vector3d up = r_.row(2).transpose();
-    // Start from the surface's sag below the plane, -(e^2 / R_N + n^2 / R_M) / 2 (its curvatures at
-    // the datum): within 1e-6 m out to ~3 km (4.5e-5 m at 10 km), so one conversion usually suffices.
-    double u = -0.5 * (en.x() * en.x() * inv_rn_ + en.y() * en.y() * inv_rm_);
+    // Start from the sphere's sag below the plane, -(e^2 + n^2) / 2R, so one or two steps suffice.
+    double u = -en.squaredNorm() / (2.0 * (wgs84_prime_vertical_radius(std::sin(deg2rad(lat0_))) + h0_));
     Geodetic g = ecef_to_geodetic(base + u * up);
     for (int i = 0; i < 6; ++i) {
       const double dh = g.h_m - h0_;
@@ -138,7 +133,6 @@ class LocalTangentPlane {
 
  private:
   double lat0_, lon0_, h0_;
-  double inv_rn_ = 0.0, inv_rm_ = 0.0;  // 1 / (N + h0), 1 / (M + h0) at the datum
   Eigen::Vector3d origin_;
   Eigen::Matrix3d r_;  // ECEF -> ENU rotation
 };

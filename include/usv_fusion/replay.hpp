@@ -222,6 +222,7 @@ template <class Engine> class Replay {
       next_k_ = std::max(next_k_, k);
       if (next_k_ <= last_k_) return;
     }
+    if (static_cast<double>(next_k_) * period_ < t) engine_.settle();  // a row to emit: late fixes replayed once
     for (;;) {
       const double tk = static_cast<double>(next_k_) * period_;
       if (!(tk < t)) break;

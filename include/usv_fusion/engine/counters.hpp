@@ -51,6 +51,7 @@ struct EngineCounters {
   std::uint64_t resets_refused = 0;       // a run of rejections that did not agree with itself: no reset
   std::uint64_t time_jumps = 0;           // confirmed forward jumps bridged by prediction
   std::uint64_t time_resets = 0, gap_reinits = 0, fault_reinits = 0, initialisations = 0;
+  std::uint64_t late_faults = 0;          // a deferred re-propagation of late measurements that faulted (not in the state)
 
   /// Samples accounted for: equals the number of samples pushed.
   std::uint64_t samples() const;

@@ -100,8 +100,14 @@ template <class Filter> class BasicFusionEngine {
   double time() const { return time_.time(); }
   const EngineCounters& counters() const { return counters_; }
   const EngineConfig& config() const { return cfg_; }
-  /// The filter, at time() or, while an IMU batch is pending, at that batch's start (state() is at time()).
+  /// The filter, at time() or, while an IMU batch is pending, at that batch's start (state() is at
+  /// time()); after settle(), with every late measurement in it.
   const Filter& filter() const { return filter_; }
+
+  /// Completes the deferred re-propagation of late measurements (History: one replay per GPS epoch,
+  /// not one per sentence). Optional: every push and read is correct without it; state() and
+  /// state_at() are constant time again after it. Replay (fuse_log, the daemon) calls it before output.
+  void settle() { settle_late(); }
   /// The magnetic variation used for the last magnetic heading, and where it came from.
   const MagneticVariation& magnetic_variation() const { return compass_.variation(); }
 
@@ -139,7 +145,7 @@ template <class Filter> class BasicFusionEngine {
       return SampleOutcome::imu_implausible;
     const Input u{l.ax, l.ay, l.yaw_rate};
     const Input interval = propagator_.interval_input(s.t, u);
-    if (auto drop = advance(s.t, std::nullopt, &interval)) return *drop;
+    if (auto drop = advance(s.t, std::nullopt, &interval)) return *drop;  // (settled: an IMU sample)
     propagator_.hold(s.t, u);
     if (initialised_ && !batch_.pending()) record_imu(interval);  // predicted now, not batched
     return SampleOutcome::imu_used;
@@ -174,6 +180,16 @@ template <class Filter> class BasicFusionEngine {
     const double t_held = propagator_.held_until(time(), t);
     if (t_held > time()) b.add(time(), t_held - time(), propagator_.held());
     return propagator_.predict_bounded(f, b.start(), t, b.input());
+  }
+
+  /// The deferred replay of late measurements into filter_ (History::finish_replay). A fault there
+  /// leaves filter_ without them, flagged and counted (late_faults).
+  void settle_late() {
+    if (!history_.replay_deferred()) return;
+    if (history_.finish_replay(filter_) == Past::LateResult::fault) {
+      ++counters_.late_faults;
+      fault_since_init_ = true;
+    }
   }
 
   std::optional<SampleOutcome> filter_fault(double t) {
@@ -274,6 +290,7 @@ template <class Filter> class BasicFusionEngine {
       case TimeDecision::first:
       case TimeDecision::apply: break;
     }
+    if (imu_interval || t > time()) settle_late();  // the filter moves, or an IMU event is recorded
     if (initialised_ && t > time()) {
       if (imu_interval && cfg_.imu.batch_s > 0.0 && propagator_.fresh(t)) {  // into the batch
         if (batch_.pending() && t - batch_.start() > cfg_.imu.batch_s && !flush()) return filter_fault(t);
@@ -306,12 +323,13 @@ template <class Filter> class BasicFusionEngine {
       return r != ChannelResult::fault;
     };
     if (history_.enabled() && t_meas < time() - kLateS) {
-      switch (history_.fuse_late(t_meas, time(), filter_, apply)) {
-        case Past::LateResult::fused: return outcome;
+      switch (history_.fuse_late(t_meas, time(), filter_, apply, /*defer=*/true)) {
+        case Past::LateResult::fused: return outcome;  // in filter_ at the next settle_late()
         case Past::LateResult::fault: fault_since_init_ = true; return SampleOutcome::filter_faults;
         case Past::LateResult::too_old: break;  // older than the history: fused now
       }
     }
+    settle_late();
     typename Past::Event e;
     bool record = false;
     apply(filter_, e, record);
@@ -399,7 +417,12 @@ template <class Filter> class BasicFusionEngine {
     return a;
   }
 
-  /// The state at time() (the pending batch predicted into a copy), stamped `stamp`.
+  /// f (a copy of filter_) with the deferred replay in it, the history unchanged. False on a fault.
+  bool settled(Filter& f) const {
+    return !history_.replay_deferred() || history_.replayed(f) == Past::LateResult::fused;
+  }
+
+  /// The state at time() (the deferred replay and the pending batch predicted into a copy), stamped `stamp`.
   NavState current(double stamp, AidingStatus a) const;
   /// A state_at time this close after time() is time() (no prediction over a rounding).
   static constexpr double kSameTimeS = 1e-9;
@@ -461,7 +484,7 @@ template <class Filter> NavState BasicFusionEngine<Filter>::state_at(double t) c
     return current(t, a);
   }
   Filter f = filter_;
-  if (!predict_output(f, t)) {
+  if (!settled(f) || !predict_output(f, t)) {
     a.fault = true;
     return build(filter_, batch_.start_or(time()), a);  // the filter's own time
   }
@@ -469,9 +492,9 @@ template <class Filter> NavState BasicFusionEngine<Filter>::state_at(double t) c
 }
 template <class Filter> NavState BasicFusionEngine<Filter>::state() const { return current(time(), aiding(time())); }
 template <class Filter> NavState BasicFusionEngine<Filter>::current(double stamp, AidingStatus a) const {
-  if (!initialised_ || !batch_.pending()) return build(filter_, stamp, a);
+  if (!initialised_ || (!batch_.pending() && !history_.replay_deferred())) return build(filter_, stamp, a);
   Filter f = filter_;
-  if (predict_output(f, time())) return build(f, stamp, a);
+  if (settled(f) && predict_output(f, time())) return build(f, stamp, a);
   a.fault = true;  // the batch could not be predicted: the state at the batch's start, flagged
   return build(filter_, batch_.start(), a);
 }

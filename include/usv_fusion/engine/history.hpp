@@ -8,6 +8,9 @@
 //     measurements, resets.
 // fuse_late(): restore the newest snapshot at or before the measurement time, replay the events up
 // to it, apply the late measurement there (gated as usual), snapshot, replay the rest, predict to now.
+// Deferred (fuse_late's `defer`): the replay of the rest waits for finish_replay(), so that the next
+// late measurement at or after that time (RMC's velocity after GGA's position, one epoch) continues
+// from there and the epoch costs one replay, not two.
 // Buffers are allocated once, at construction; replayed measurements are applied without a
 // second gate (they were accepted when they arrived).
 #include <Eigen/Core>
@@ -52,6 +55,32 @@ template <class Filter, class Model> class History {
   void clear() {
     base_ += n_events_;
     n_snaps_ = n_events_ = 0;
+    deferred_ = false;
+  }
+
+  /// A late measurement was fused with `defer`: the live filter lacks it until finish_replay().
+  bool replay_deferred() const { return deferred_; }
+
+  /// The deferred replay, into live (the filter at the engine's time, without the late measurements).
+  LateResult finish_replay(Filter& live) {
+    if (!deferred_) return LateResult::fused;
+    deferred_ = false;
+    for (; cur_i_ < n_events_; ++cur_i_)
+      if (!replay(cur_f_, cur_p_, cur_t_, event(cur_i_), cur_i_)) return LateResult::fault;
+    if (cur_now_ > cur_t_ && !cur_p_.predict(cur_f_, cur_t_, cur_now_)) return LateResult::fault;
+    live = cur_f_;
+    return LateResult::fused;
+  }
+
+  /// What finish_replay() would give, into out, leaving the history unchanged (for const reads).
+  LateResult replayed(Filter& out) const {
+    out = cur_f_;
+    Prop p = cur_p_;
+    double t = cur_t_;
+    for (std::size_t i = cur_i_; i < n_events_; ++i)
+      if (!apply_event(out, p, t, event(i))) return LateResult::fault;
+    if (cur_now_ > t && !p.predict(out, t, cur_now_)) return LateResult::fault;
+    return LateResult::fused;
   }
 
   /// The live engine changed the filter at time e.t (events arrive in time order).
@@ -73,16 +102,26 @@ template <class Filter, class Model> class History {
   /// Fuses a measurement taken at t_late < t_now into `live`. apply(filter) performs the gated update
   /// on the restored filter and returns what it did (the engine's channel result) and the event to
   /// record (kind, z, R), or nothing to record; ChannelFault means the filter must not be used.
-  template <class Apply> LateResult fuse_late(double t_late, double t_now, Filter& live, Apply&& apply) {
-    std::size_t s = n_snaps_;
-    while (s > 0 && snap(s - 1).t > t_late) --s;
-    if (s == 0) return LateResult::too_old;
-    if (snap(s - 1).first_event < base_) return LateResult::too_old;  // its events are gone
-    Filter f = snap(s - 1).filter;
-    Prop p = snap(s - 1).prop;
-    double t = snap(s - 1).t;
-    std::size_t i = static_cast<std::size_t>(snap(s - 1).first_event - base_);
-    n_snaps_ = s;  // later snapshots are rebuilt by the replay
+  /// defer: leave the replay after t_late for finish_replay() (live unchanged).
+  template <class Apply>
+  LateResult fuse_late(double t_late, double t_now, Filter& live, Apply&& apply, bool defer = false) {
+    if (!(deferred_ && t_late >= cur_t_)) {  // else: continue the deferred replay from its time
+      std::size_t s = n_snaps_;
+      while (s > 0 && snap(s - 1).t > t_late) --s;
+      if (s == 0) return LateResult::too_old;
+      if (snap(s - 1).first_event < base_) return LateResult::too_old;  // its events are gone
+      // (An earlier time than a deferred replay's: that replay is redone from here, its event included.)
+      cur_f_ = snap(s - 1).filter;
+      cur_p_ = snap(s - 1).prop;
+      cur_t_ = snap(s - 1).t;
+      cur_i_ = static_cast<std::size_t>(snap(s - 1).first_event - base_);
+      n_snaps_ = s;  // later snapshots are rebuilt by the replay
+    }
+    deferred_ = false;
+    Filter& f = cur_f_;
+    Prop& p = cur_p_;
+    double& t = cur_t_;
+    std::size_t& i = cur_i_;
     for (; i < n_events_ && event(i).t <= t_late; ++i)
       if (!replay(f, p, t, event(i), i)) return LateResult::fault;
     // To t_late inside the next IMU event's interval: with that interval's input (an IMU batch's
@@ -101,11 +140,9 @@ template <class Filter, class Model> class History {
     // The filter at t_late, so that a second measurement of the same epoch (RMC's velocity after
     // GGA's position) replays from here, not from the snapshot before.
     take_snapshot(t_late, f, p, base_ + i, kSnapshotSpacingS / 2);
-    for (; i < n_events_; ++i)
-      if (!replay(f, p, t, event(i), i)) return LateResult::fault;
-    if (t_now > t && !p.predict(f, t, t_now)) return LateResult::fault;
-    live = f;
-    return LateResult::fused;
+    deferred_ = true;
+    cur_now_ = t_now;
+    return defer ? LateResult::fused : finish_replay(live);
   }
 
  private:
@@ -125,8 +162,16 @@ template <class Filter, class Model> class History {
   using Velocity = GpsVelocityEnu<double, Model>;
   using Heading = CompassYaw<double, Model>;
 
-  /// Replays event e (at relative index i) on (f, p), which are at time t.
+  /// Replays event e (at relative index i) on (f, p), which are at time t; a snapshot after an IMU event.
   bool replay(Filter& f, Prop& p, double& t, const Event& e, std::size_t i) {
+    if (!apply_event(f, p, t, e)) return false;
+    // (no trimming here: the replay walks the event indices)
+    if (e.kind == Kind::imu) take_snapshot(e.t, f, p, base_ + i + 1);
+    return true;
+  }
+
+  /// Event e applied to (f, p), which are at time t.
+  static bool apply_event(Filter& f, Prop& p, double& t, const Event& e) {
     if (e.t > t) {
       if (!(e.kind == Kind::imu ? p.predict(f, t, e.t, e.interval) : p.predict(f, t, e.t))) return false;
       t = e.t;
@@ -134,7 +179,6 @@ template <class Filter, class Model> class History {
     switch (e.kind) {
       case Kind::imu:
         p.hold(e.t, e.held);
-        take_snapshot(e.t, f, p, base_ + i + 1);  // (no trimming here: the replay walks the event indices)
         return true;
       // Position and RtkPosition are one type for a model without a GPS error state: the same code there.
       // NOLINTBEGIN(bugprone-branch-clone)
@@ -167,6 +211,7 @@ template <class Filter, class Model> class History {
 
   // Rings: element k (0 = oldest) lives at (head + k) % capacity.
   Event& event(std::size_t k) { return events_[(event_head_ + k) % events_.size()]; }
+  const Event& event(std::size_t k) const { return events_[(event_head_ + k) % events_.size()]; }
   Snapshot& snap(std::size_t k) { return snaps_[(snap_head_ + k) % snaps_.size()]; }
   void drop_oldest_event() {
     event_head_ = (event_head_ + 1) % events_.size();
@@ -194,6 +239,13 @@ template <class Filter, class Model> class History {
   std::vector<Event> events_;
   std::size_t snap_head_ = 0, n_snaps_ = 0, event_head_ = 0, n_events_ = 0;
   std::uint64_t base_ = 0;  // absolute index of event(0)
+  // The replay in progress (fuse_late), or deferred: (f, p) at cur_t_, the next event to replay, the
+  // time it ends at.
+  Filter cur_f_{};
+  Prop cur_p_{};
+  double cur_t_ = 0.0, cur_now_ = 0.0;
+  std::size_t cur_i_ = 0;
+  bool deferred_ = false;
 };
 
 }  // namespace usv_fusion

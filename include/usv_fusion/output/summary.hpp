@@ -28,7 +28,8 @@ inline void write_engine_counters(std::ostream& os, const EngineCounters& c) {
      << c.filter_faults << "\n"
      << "engine: initialisations " << c.initialisations << ", time jumps bridged " << c.time_jumps
      << ", time resets " << c.time_resets << ", gap re-initialisations " << c.gap_reinits
-     << ", fault re-initialisations " << c.fault_reinits << ", resets refused " << c.resets_refused << "\n";
+     << ", fault re-initialisations " << c.fault_reinits << ", resets refused " << c.resets_refused
+     << ", late-fusion faults " << c.late_faults << "\n";
 }
 
 inline void write_decoder_counters(std::ostream& os, const nmea::DecodeCounters& c) {

@@ -229,6 +229,7 @@ void FusionNode::maybe_publish() {
   const double t = engine_.time();
   if (have_tick_ && t < last_published_t_) have_tick_ = false;  // the engine's time went back (new time base)
   if (have_tick_ && t < static_cast<double>(next_tick_) / p_.frequency - 1e-9) return;
+  engine_.settle();  // late fixes replayed into the engine once, not per read
   const usv_fusion::NavState s = engine_.state();
   if (!s.valid()) return;
   publish(s);
@@ -371,6 +372,7 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   add(f, "time_resets", k.time_resets);
   add(f, "gap_reinits", k.gap_reinits);
   add(f, "fault_reinits", k.fault_reinits);
+  add(f, "late_faults", k.late_faults);
   add(f, "initialisations", k.initialisations);
   dropped_at_last_report_ = k.out_of_order + k.time_suspect;
   out.status.push_back(f);
