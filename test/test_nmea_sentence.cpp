@@ -310,6 +310,12 @@ TEST(Sentence, SplitFieldsEqualsAByteSplit) {
     }
   }
   EXPECT_GT(too_many, 500);
+  // An empty view may have a null data() (a sentence without a comma has no data part): one empty
+  // field, and no pointer arithmetic on the null (the fuzzer's find, regressions/nmea/split_fields_*).
+  Fields e;
+  ASSERT_EQ(split_fields(std::string_view{}, e), Error::none);
+  EXPECT_EQ(e.size(), 1u);
+  EXPECT_TRUE(e[0].empty());
   // The word test itself, for every byte value at every position.
   for (int pos = 0; pos < 8; ++pos)
     for (int v = 0; v < 256; ++v) {

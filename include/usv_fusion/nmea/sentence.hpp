@@ -195,7 +195,12 @@ inline Error split_fields(std::string_view data, Fields& out) {
   auto field = [&](const char* stop) {  // the field [begin, stop); false when there are too many
     if (out.n == kMaxFields) return false;
     out.f[out.n++] = Fields::Ref{begin, static_cast<std::size_t>(stop - begin)};
-    begin = stop + 1;
+    return true;
+  };
+  // (begin moves past a comma only: never past the end, which may be a null data())
+  auto comma = [&](const char* c) {
+    if (!field(c)) return false;
+    begin = c + 1;
     return true;
   };
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && (defined(__GNUC__) || defined(__clang__))
@@ -203,11 +208,11 @@ inline Error split_fields(std::string_view data, Fields& out) {
   for (std::uint64_t x = 0; end - p >= 8; p += 8) {
     std::memcpy(&x, p, 8);
     for (std::uint64_t m = detail::bytes_equal8(x, ','); m != 0; m &= m - 1)
-      if (!field(p + (__builtin_ctzll(m) >> 3))) return Error::too_many_fields;
+      if (!comma(p + (__builtin_ctzll(m) >> 3))) return Error::too_many_fields;
   }
 #endif
   for (; p != end; ++p)
-    if (*p == ',' && !field(p)) return Error::too_many_fields;
+    if (*p == ',' && !comma(p)) return Error::too_many_fields;
   return field(end) ? Error::none : Error::too_many_fields;
 }
 
