@@ -105,9 +105,16 @@ template <class Filter> class BasicFusionEngine {
   const Filter& filter() const { return filter_; }
 
   /// Completes the deferred re-propagation of late measurements (History: one replay per GPS epoch,
-  /// not one per sentence). Optional: every push and read is correct without it; state() and
-  /// state_at() are constant time again after it. Replay (fuse_log, the daemon) calls it before output.
-  void settle() { settle_late(); }
+  /// not one per sentence) into the filter. Optional: every push and read is correct without it;
+  /// state() and state_at() are constant time again after it. Replay (fuse_log, the daemon) calls it
+  /// before output. A fault there leaves the filter without them, flagged and counted (late_faults).
+  void settle() {
+    if (!history_.replay_deferred()) return;
+    if (history_.finish_replay(filter_) == Past::LateResult::fault) {
+      ++counters_.late_faults;
+      fault_since_init_ = true;
+    }
+  }
   /// The magnetic variation used for the last magnetic heading, and where it came from.
   const MagneticVariation& magnetic_variation() const { return compass_.variation(); }
 
@@ -180,16 +187,6 @@ template <class Filter> class BasicFusionEngine {
     const double t_held = propagator_.held_until(time(), t);
     if (t_held > time()) b.add(time(), t_held - time(), propagator_.held());
     return propagator_.predict_bounded(f, b.start(), t, b.input());
-  }
-
-  /// The deferred replay of late measurements into filter_ (History::finish_replay). A fault there
-  /// leaves filter_ without them, flagged and counted (late_faults).
-  void settle_late() {
-    if (!history_.replay_deferred()) return;
-    if (history_.finish_replay(filter_) == Past::LateResult::fault) {
-      ++counters_.late_faults;
-      fault_since_init_ = true;
-    }
   }
 
   std::optional<SampleOutcome> filter_fault(double t) {
@@ -290,7 +287,7 @@ template <class Filter> class BasicFusionEngine {
       case TimeDecision::first:
       case TimeDecision::apply: break;
     }
-    if (imu_interval || t > time()) settle_late();  // the filter moves, or an IMU event is recorded
+    if (imu_interval || t > time()) settle();  // the filter moves, or an IMU event is recorded
     if (initialised_ && t > time()) {
       if (imu_interval && cfg_.imu.batch_s > 0.0 && propagator_.fresh(t)) {  // into the batch
         if (batch_.pending() && t - batch_.start() > cfg_.imu.batch_s && !flush()) return filter_fault(t);
@@ -323,13 +320,13 @@ template <class Filter> class BasicFusionEngine {
       return r != ChannelResult::fault;
     };
     if (history_.enabled() && t_meas < time() - kLateS) {
-      switch (history_.fuse_late(t_meas, time(), filter_, apply, /*defer=*/true)) {
-        case Past::LateResult::fused: return outcome;  // in filter_ at the next settle_late()
+      switch (history_.fuse_late(t_meas, time(), apply)) {
+        case Past::LateResult::fused: return outcome;  // in filter_ at the next settle()
         case Past::LateResult::fault: fault_since_init_ = true; return SampleOutcome::filter_faults;
         case Past::LateResult::too_old: break;  // older than the history: fused now
       }
     }
-    settle_late();
+    settle();
     typename Past::Event e;
     bool record = false;
     apply(filter_, e, record);

@@ -7,10 +7,10 @@
 //   - every event that changed the filter since the oldest snapshot: IMU inputs, used
 //     measurements, resets.
 // fuse_late(): restore the newest snapshot at or before the measurement time, replay the events up
-// to it, apply the late measurement there (gated as usual), snapshot, replay the rest, predict to now.
-// Deferred (fuse_late's `defer`): the replay of the rest waits for finish_replay(), so that the next
-// late measurement at or after that time (RMC's velocity after GGA's position, one epoch) continues
-// from there and the epoch costs one replay, not two.
+// to it, apply the late measurement there (gated as usual) and snapshot. finish_replay(): replay the
+// rest and predict to now, into the live filter. Between the two, a late measurement at or after
+// that time (RMC's velocity after GGA's position, one epoch) continues from there, so the epoch
+// costs one replay, not two.
 // Buffers are allocated once, at construction; replayed measurements are applied without a
 // second gate (they were accepted when they arrived).
 #include <Eigen/Core>
@@ -58,7 +58,7 @@ template <class Filter, class Model> class History {
     deferred_ = false;
   }
 
-  /// A late measurement was fused with `defer`: the live filter lacks it until finish_replay().
+  /// A late measurement was fused: the live filter lacks it until finish_replay().
   bool replay_deferred() const { return deferred_; }
 
   /// The deferred replay, into live (the filter at the engine's time, without the late measurements).
@@ -99,12 +99,11 @@ template <class Filter, class Model> class History {
     while (n_events_ > 0 && base_ < snap(0).first_event) drop_oldest_event();
   }
 
-  /// Fuses a measurement taken at t_late < t_now into `live`. apply(filter) performs the gated update
-  /// on the restored filter and returns what it did (the engine's channel result) and the event to
-  /// record (kind, z, R), or nothing to record; ChannelFault means the filter must not be used.
-  /// defer: leave the replay after t_late for finish_replay() (live unchanged).
-  template <class Apply>
-  LateResult fuse_late(double t_late, double t_now, Filter& live, Apply&& apply, bool defer = false) {
+  /// Fuses a measurement taken at t_late < t_now at its time; finish_replay() brings it to t_now, into
+  /// the live filter. apply(filter) performs the gated update on the restored filter and returns what
+  /// it did (the engine's channel result) and the event to record (kind, z, R), or nothing to record;
+  /// ChannelFault means the filter must not be used.
+  template <class Apply> LateResult fuse_late(double t_late, double t_now, Apply&& apply) {
     if (!(deferred_ && t_late >= cur_t_)) {  // else: continue the deferred replay from its time
       std::size_t s = n_snaps_;
       while (s > 0 && snap(s - 1).t > t_late) --s;
@@ -142,7 +141,7 @@ template <class Filter, class Model> class History {
     take_snapshot(t_late, f, p, base_ + i, kSnapshotSpacingS / 2);
     deferred_ = true;
     cur_now_ = t_now;
-    return defer ? LateResult::fused : finish_replay(live);
+    return LateResult::fused;
   }
 
  private:

@@ -129,7 +129,7 @@ template <class Model> class Ukf {
   }
   /// The top-left K x K block of covariance(), K <= the sigma-point (head) states, without forming
   /// the rest: with predicts pending, only that block's sums over the carried points (the output's
-  /// [p, v, theta] block; equal to covariance()'s, test_ukf.cpp).
+  /// [p, v, theta] block; equal to covariance()'s, test_perf_equivalence.cpp).
   template <int K> Eigen::Matrix<Scalar, K, K> covariance_block() const {
     static_assert(K >= 1 && K <= kHead, "covariance_block: K must be within the head states");
     if (pending_ == 0) return P_.template topLeftCorner<K, K>();

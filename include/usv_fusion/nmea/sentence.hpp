@@ -64,20 +64,20 @@ constexpr std::array<std::uint8_t, 256> make_sentence_classes() {
   return t;
 }
 inline constexpr std::array<std::uint8_t, 256> kSentenceClass = make_sentence_classes();
+inline constexpr std::uint64_t kBytes1 = 0x0101010101010101ULL, kBytes80 = 0x8080808080808080ULL;  // per byte: 1, 0x80
 /// True when none of the 8 bytes in x is outside 0x20..0x7E or one of '*', '$', '!' (class 0).
 /// Byte-parallel tests (exact as "any byte" tests; the per-byte flags may overcount).
 constexpr bool ordinary8(std::uint64_t x) {
-  constexpr std::uint64_t k1 = 0x0101010101010101ULL, kHi = 0x8080808080808080ULL;
-  auto has_zero = [](std::uint64_t v) { return (v - k1) & ~v & kHi; };
-  const std::uint64_t below = (x - k1 * 0x20) & ~x;   // a byte < 0x20 (among bytes < 0x80)
-  const std::uint64_t above = (x + k1 * 0x01) | x;    // a byte > 0x7E
-  const std::uint64_t special = has_zero(x ^ (k1 * '*')) | has_zero(x ^ (k1 * '$')) | has_zero(x ^ (k1 * '!'));
-  return (((below | above) & kHi) | special) == 0;
+  auto has_zero = [](std::uint64_t v) { return (v - kBytes1) & ~v & kBytes80; };
+  const std::uint64_t below = (x - kBytes1 * 0x20) & ~x;   // a byte < 0x20 (among bytes < 0x80)
+  const std::uint64_t above = (x + kBytes1 * 0x01) | x;    // a byte > 0x7E
+  const std::uint64_t special = has_zero(x ^ (kBytes1 * '*')) | has_zero(x ^ (kBytes1 * '$')) | has_zero(x ^ (kBytes1 * '!'));
+  return (((below | above) & kBytes80) | special) == 0;
 }
 /// 0x80 in each byte of x that equals c, 0 in the others (exact per byte, unlike has_zero above).
 constexpr std::uint64_t bytes_equal8(std::uint64_t x, unsigned char c) {
   constexpr std::uint64_t k7f = 0x7F7F7F7F7F7F7F7FULL;
-  const std::uint64_t y = x ^ (0x0101010101010101ULL * c);
+  const std::uint64_t y = x ^ (kBytes1 * c);
   return ~(((y & k7f) + k7f) | y | k7f);
 }
 constexpr bool is_upper_alnum(char c) { return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); }
