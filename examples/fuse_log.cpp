@@ -1,6 +1,8 @@
 // fuse_log: replay a timestamped sensor log through FusionEngine and write the fused track as CSV.
-//   fuse_log --input LOG --output CSV [--config YAML] [--rate HZ] [--lenient]
+//   fuse_log --input LOG --output CSV [--config YAML] [--rate HZ] [--lenient] [--threads N]
 // Corrupt lines are counted and skipped; a summary of the counts goes to standard error.
+// With --threads 2 (the default on a machine with two cores or more) the log is read and decoded
+// on a second thread ahead of the engine (replay_pipeline.hpp); the CSV and the summary are the same.
 // The CSV is written to CSV.tmp.<pid> and renamed over CSV when complete, so a failed run leaves
 // CSV as it was. Exit status (io/exit_codes.hpp):
 //   0  the log was read to its end and the CSV written;
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/engine/config.hpp"
@@ -32,11 +35,14 @@ static int program_main(int argc, char** argv) {
   std::string input, output, config_path;
   double rate = 10.0;
   bool lenient = false;
+  int threads = std::thread::hardware_concurrency() >= 2 ? 2 : 1;
   app.add_option("--input", input, "timestamped sensor log (<t> <source> <sentence> per line)")->required();
   app.add_option("--output", output, "CSV file to write (replaced only when complete)")->required();
   app.add_option("--config", config_path, "engine configuration (YAML)");
   app.add_option("--rate", rate, "output rate [Hz]")->check(io::number_in(kMinReplayRateHz, kMaxReplayRateHz, "Hz"));
   app.add_flag("--lenient", lenient, "accept sentences without a checksum");
+  app.add_option("--threads", threads, "1: read, decode and fuse on one thread; 2: read and decode on a second")
+      ->check(CLI::Range(1, 2));
   if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
 
   EngineConfig config;
@@ -69,7 +75,7 @@ static int program_main(int argc, char** argv) {
       csv.write(s);
       if (out.error()) throw io::Error(io::write_error(output, out.error()));  // stop at the first failed write
     };
-    replay.feed_log(in, on_state);
+    replay.feed_log(in, on_state, threads);
     if (replay.read_error()) {
       std::cerr << "fuse_log: cannot read '" << input << "': " << replay.read_error().message() << "\n";
       return io::kExitFailure;  // `out` is abandoned: the CSV keeps its old contents

@@ -77,6 +77,16 @@ TEST(FuseLog, ContractOnASimulatedLog) {
   ASSERT_EQ(run("--input " + log.string() + " --output " + csv2.string() + " --rate 10", err), 0) << slurp(err);
   const std::string a = slurp(csv1), b = slurp(csv2);
   EXPECT_EQ(a, b) << "the same input must give the same bytes";
+  // One thread or two (the log read and decoded on a second): the same CSV and summary.
+  const fs::path err2 = scratch("err2.txt");
+  ASSERT_EQ(run("--input " + log.string() + " --output " + csv2.string() + " --threads 1", err), 0) << slurp(err);
+  ASSERT_EQ(run("--input " + log.string() + " --output " + csv1.string() + " --threads 2", err2), 0) << slurp(err2);
+  EXPECT_EQ(slurp(csv1), a);
+  EXPECT_EQ(slurp(csv2), a);
+  EXPECT_EQ(slurp(err), slurp(err2));
+  EXPECT_EQ(run("--input " + log.string() + " --output " + csv2.string() + " --threads 3", err2), 2);
+  EXPECT_NE(slurp(err2).find("--threads"), std::string::npos) << slurp(err2);
+  fs::remove(err2);
 
   std::istringstream lines(a);
   std::string header, row;

@@ -30,6 +30,7 @@
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/log.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
+#include "usv_fusion/replay_pipeline.hpp"
 
 namespace usv_fusion {
 
@@ -98,6 +99,19 @@ struct SourceMismatch {
   std::array<char, 8> address{};        // the sentence's first characters ("$GPGGA"), NUL-terminated
 };
 
+/// A log line after its checks and decoding, before the engine (Replay's two halves).
+struct PreparedLine {
+  enum class Kind : std::uint8_t { log_error, no_time, out_of_range, sentence };
+  Kind kind = Kind::sentence;
+  LogError error = LogError::none;           // log_error: which
+  SourceKind source = SourceKind::unchecked;
+  bool mismatch = false;                     // a sample of another kind than source
+  double t = 0.0;
+  std::size_t line_no = 0;
+  nmea::DecodeResult decoded;
+  std::array<char, 8> address{};             // the sentence's first characters, when mismatch
+};
+
 /// Feeds sentences in receive-time order to an engine and calls on_state(NavState) on the output
 /// grid (see the file comment).
 template <class Engine> class Replay {
@@ -113,29 +127,26 @@ template <class Engine> class Replay {
   /// As feed(), and on_sample(SensorSample) sees each decoded sample before the engine does.
   template <class OnState, class OnSample>
   void feed(double t, std::string_view sentence, OnState&& on_state, OnSample&& on_sample) {
-    ++counters_.lines;
-    feed_sentence(t, sentence, SourceKind::unchecked, 0, on_state, on_sample);
+    prepare_sentence(t, sentence, SourceKind::unchecked, 0, scratch_);
+    apply(scratch_, on_state, on_sample);
   }
 
   /// One line of a timestamped log (LogReader): errors and raw sentences counted, the source
   /// token checked against the samples.
   template <class OnState> void feed_line(const LogLine& line, OnState&& on_state) {
-    if (line.error != LogError::none) {
-      ++counters_.log_errors;
-      ++counters_.log_error_kinds[std::min(static_cast<std::size_t>(line.error), kNumLogErrors - 1)];
-      return;
-    }
-    if (!line.t) {
-      ++counters_.no_time;
-      return;
-    }
-    ++counters_.lines;
+    prepare(line, scratch_);
     auto no_hook = [](const SensorSample&) {};
-    feed_sentence(*line.t, line.sentence, source_kind(line.source), line.line_no, on_state, no_hook);
+    apply(scratch_, on_state, no_hook);
   }
 
-  /// Reads a whole timestamped log. A read error stops it (read_error()).
-  template <class OnState> void feed_log(std::istream& in, OnState&& on_state) {
+  /// Reads a whole timestamped log. A read error stops it (read_error()). threads >= 2: the
+  /// lines are read and decoded on a second thread, ahead of the engine (ReplayPipeline); the
+  /// rows, counters and errors are the same as with one.
+  template <class OnState> void feed_log(std::istream& in, OnState&& on_state, int threads = 1) {
+    if (threads >= 2) {
+      feed_log_pipelined(in, on_state);
+      return;
+    }
     LogReader reader(in);
     LogLine line;
     while (reader.next(line)) feed_line(line, on_state);
@@ -161,15 +172,59 @@ template <class Engine> class Replay {
     return 1.0 / rate_hz;
   }
 
-  template <class OnState, class OnSample>
-  void feed_sentence(double t, std::string_view sentence, SourceKind source, std::size_t line_no, OnState& on_state,
-                     OnSample& on_sample) {
-    if (!(std::abs(t) <= kMaxReplayTimeS)) {
-      ++counters_.time_out_of_range;
+  /// Everything a log line needs before the engine: its checks and its decoding. Uses only the
+  /// decoder, so that a second thread may prepare while the first applies.
+  void prepare(const LogLine& line, PreparedLine& p) {
+    if (line.error != LogError::none) {
+      p.kind = PreparedLine::Kind::log_error;
+      p.error = line.error;
       return;
     }
-    emit_until(t, on_state);
-    const nmea::DecodeResult r = decoder_.decode(sentence, t);
+    if (!line.t) {
+      p.kind = PreparedLine::Kind::no_time;
+      return;
+    }
+    prepare_sentence(*line.t, line.sentence, source_kind(line.source), line.line_no, p);
+  }
+
+  void prepare_sentence(double t, std::string_view sentence, SourceKind source, std::size_t line_no,
+                        PreparedLine& p) {
+    p.t = t;
+    if (!(std::abs(t) <= kMaxReplayTimeS)) {
+      p.kind = PreparedLine::Kind::out_of_range;
+      return;
+    }
+    p.kind = PreparedLine::Kind::sentence;
+    p.source = source;
+    p.line_no = line_no;
+    decoder_.decode(sentence, t, p.decoded);
+    p.mismatch = false;
+    if (source == SourceKind::unchecked || p.decoded.error != nmea::Error::none) return;
+    for (int i = 0; i < p.decoded.count; ++i)
+      if (sample_kind(p.decoded.samples[static_cast<std::size_t>(i)]) != source) p.mismatch = true;
+    if (p.mismatch) {  // the sentence's first characters ("$GPGGA"), for the warning
+      p.address.fill('\0');
+      const std::size_t n = std::min(sentence.size(), p.address.size() - 1);
+      for (std::size_t i = 0; i < n && sentence[i] != ','; ++i) p.address[i] = sentence[i];
+    }
+  }
+
+  /// The rest: the counters, the output grid up to the line's time, the samples to the engine.
+  template <class OnState, class OnSample> void apply(const PreparedLine& p, OnState& on_state, OnSample& on_sample) {
+    switch (p.kind) {
+      case PreparedLine::Kind::log_error:
+        ++counters_.log_errors;
+        ++counters_.log_error_kinds[std::min(static_cast<std::size_t>(p.error), kNumLogErrors - 1)];
+        return;
+      case PreparedLine::Kind::no_time: ++counters_.no_time; return;
+      case PreparedLine::Kind::out_of_range:
+        ++counters_.lines;
+        ++counters_.time_out_of_range;
+        return;
+      case PreparedLine::Kind::sentence: ++counters_.lines; break;
+    }
+    emit_until(p.t, on_state);
+    const nmea::DecodeResult& r = p.decoded;
     if (r.error == nmea::Error::unsupported || (r.error == nmea::Error::none && r.count == 0)) {
       ++counters_.unused;
       return;
@@ -180,21 +235,34 @@ template <class Engine> class Replay {
     }
     for (int i = 0; i < r.count; ++i) {
       const SensorSample& s = r.samples[static_cast<std::size_t>(i)];
-      if (source != SourceKind::unchecked && sample_kind(s) != source) note_mismatch(source, s, sentence, line_no);
+      if (p.mismatch && sample_kind(s) != p.source) note_mismatch(p, s);
       on_sample(s);
       engine_.push(s);
       ++counters_.samples;
     }
   }
 
-  void note_mismatch(SourceKind source, const SensorSample& s, std::string_view sentence, std::size_t line_no) {
+  void note_mismatch(const PreparedLine& p, const SensorSample& s) {
     if (counters_.source_mismatch++ == 0) {
-      first_mismatch_.line_no = line_no;
-      first_mismatch_.source = source;
+      first_mismatch_.line_no = p.line_no;
+      first_mismatch_.source = p.source;
       first_mismatch_.sample = sample_kind(s);
-      const std::size_t n = std::min(sentence.size(), first_mismatch_.address.size() - 1);
-      for (std::size_t i = 0; i < n; ++i) first_mismatch_.address[i] = sentence[i] == ',' ? '\0' : sentence[i];
+      first_mismatch_.address = p.address;
     }
+  }
+
+  /// feed_log(in, on_state, 2): this thread applies the lines a second one reads and prepares.
+  template <class OnState> void feed_log_pipelined(std::istream& in, OnState& on_state) {
+    auto no_hook = [](const SensorSample&) {};
+    ReplayPipeline<PreparedLine> pipe;
+    pipe.run(
+        [&](auto&& put) {  // the second thread: only the reader and the decoder
+          LogReader reader(in);
+          LogLine line;
+          while (reader.next(line)) prepare(line, put());
+          read_error_ = reader.read_error();
+        },
+        [&](const PreparedLine& p) { apply(p, on_state, no_hook); });
   }
 
   /// Grid index of the first grid time at or after x (|x| <= kMaxReplayTimeS, so it fits).
@@ -247,6 +315,7 @@ template <class Engine> class Replay {
   ReplayCounters counters_;
   SourceMismatch first_mismatch_;
   std::error_code read_error_;
+  PreparedLine scratch_;
   std::int64_t next_k_ = 0;   // next grid index to emit (valid when grid_started_)
   std::int64_t last_k_ = 0;   // last grid index emitted (valid when any_emitted_)
   bool grid_started_ = false;

@@ -264,6 +264,14 @@ class SampleDecoder {
   /// Decode one complete sentence (line ending optional). No heap allocation.
   DecodeResult decode(std::string_view sentence, double t_receive) {
     DecodeResult r;
+    decode(sentence, t_receive, r);
+    return r;
+  }
+
+  /// The same into r (its earlier contents replaced; Replay decodes into its line records).
+  void decode(std::string_view sentence, double t_receive, DecodeResult& r) {
+    r.count = 0;
+    r.informative_dropped = 0;
     Sentence s;
     r.error = parse_sentence(sentence, s, opt_.lenient_checksum);
     if (r.error == Error::none) {
@@ -279,12 +287,11 @@ class SampleDecoder {
         ++counters_.accepted[static_cast<std::size_t>(type)];
         counters_.samples += static_cast<std::uint64_t>(r.count);
         if (r.count == 0) ++counters_.no_sample;
-        return r;
+        return;
       }
     }
     r.count = 0;
     ++counters_.rejected[static_cast<std::size_t>(r.error)];
-    return r;
   }
 
   const DecodeCounters& counters() const { return counters_; }
