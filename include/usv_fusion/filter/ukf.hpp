@@ -94,13 +94,13 @@ template <class Model> class Ukf {
       wh_ = o.wh_;
     }
     x_ = o.x_;
-    P_ = o.P_;
-    L_ = o.L_;
+    detail::copy_matrix(P_, o.P_);
+    detail::copy_matrix(L_, o.L_);
     factor_ok_ = o.factor_ok_;
     pending_ = o.pending_;
     if (pending_ > 0) {
-      Y_ = o.Y_;
-      Qacc_ = o.Qacc_;
+      detail::copy_matrix(Y_, o.Y_);
+      detail::copy_matrix(Qacc_, o.Qacc_);
       phi_acc_ = o.phi_acc_;
       x0_ = o.x0_;
     }
@@ -151,7 +151,7 @@ template <class Model> class Ukf {
     if (pending_ == 0) {  // eqs. 6-8: draw from the factorised P
       x0_ = x_;
       draw_sigma_points();
-      Qacc_ = Q;
+      detail::copy_matrix(Qacc_, Q);
       if constexpr (kTail > 0) phi_acc_ = Model::tail_transition(u, dt);
     } else {  // carry the noise of the predicts since the factorisation through this step
       if constexpr (detail::has_noise_carry<Model>::value) Model::carry_noise(Qacc_, u, dt);
@@ -346,7 +346,8 @@ template <class Model> class Ukf {
     // K = C S^-1 (eq. 22), computed as (S^-1 C')' with the factor of S (detail::solve_factored).
     const Eigen::Matrix<Scalar, kN, Meas::kDim> K = detail::solve_factored(llt, C.transpose()).transpose();
     const State m = Model::add(x_, K * res.innovation);            // eq. 23
-    StateCov P = prior;                                             // eq. 24
+    StateCov P;                                                     // eq. 24
+    detail::copy_matrix(P, prior);
     P.noalias() -= (K * S).lazyProduct(K.transpose());  // (coefficient-wise: Eigen's GEMM for 10 x 10 is slower)
     res.status = commit(m, P);
     return res;
@@ -358,8 +359,8 @@ template <class Model> class Ukf {
     StateCov L;
     if (const FilterStatus st = detail::check_state(m, P, L); st != FilterStatus::ok) return st;
     x_ = m;
-    P_ = P;
-    L_ = L;
+    detail::copy_matrix(P_, P);
+    detail::copy_matrix(L_, L);
     return FilterStatus::ok;
   }
 
