@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -144,4 +146,43 @@ TEST(ImuBatch, StateBetweenFlushesIsAtTheLastSampleAndMatchesPerSample) {
   EXPECT_GT(lagging, checked / 2) << "the batched engine's filter should lag between flushes";
   EXPECT_EQ(bat.counters().samples(), per.counters().samples());
   EXPECT_EQ(bat.counters().imu_used, per.counters().imu_used);
+}
+
+// A batch holds imu.batch_s of intervals whatever the binary rounding of the log's times: a 50 Hz
+// IMU with a compass at every fifth sample's time (the at-sea log's layout) flushes only at the
+// compass, once per 0.1 s. Before kBatchSlackS, 40 % of the spans came out a few ulp over 0.1 s, so
+// the IMU sample at the compass's time flushed a four-interval batch and the compass a one-interval one.
+TEST(ImuBatch, OnlyTheCompassFlushesWhateverTheRoundingOfTheTimes) {
+  for (const double t0 : {0.0, 1234.56, 86399.02, 1.7e9}) {
+    usv_fusion::testing::LineScenario sc;
+    FusionEngine e;
+    auto log_time = [t0](int k) {  // as LogReader reads "%.6f"
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.6f", t0 + k * 0.02);
+      return std::strtod(buf, nullptr);
+    };
+    int imu_flushes = 0, imu_pushes = 0;
+    for (int k = 0; k <= 50 * 60; ++k) {
+      const double t = log_time(k);
+      ImuSample imu;
+      imu.t = t;
+      imu.accel_mps2 = Eigen::Vector3d(0.0, 0.0, 9.81);
+      imu.gyro_rps = Eigen::Vector3d::Zero();
+      const FusionEngine::State before = e.filter().state();
+      const bool was_initialised = e.initialised();
+      e.push(imu);
+      if (was_initialised && k % 50 != 1) {  // (the sample after a fix settles the fix's replay)
+        ++imu_pushes;
+        if (e.filter().state() != before) ++imu_flushes;
+      }
+      if (k % 5 == 0) e.push(usv_fusion::testing::true_heading(t, sc.heading_deg));
+      if (k % 50 == 0) {
+        GpsFix f = sc.fix(t, k * 0.02);
+        f.t = t;
+        e.push(f);
+      }
+    }
+    EXPECT_GT(imu_pushes, 2500) << t0;
+    EXPECT_EQ(imu_flushes, 0) << "t0 " << t0 << ": IMU samples that ended a batch before the compass did";
+  }
 }

@@ -19,6 +19,13 @@
 
 namespace usv_fusion {
 
+/// How far a batch may run past imu.batch_s: the rounding of its end time. 50 Hz samples at
+/// log times (microseconds in decimal, then binary) give spans of 0.1 s +- a few ulp of t, so
+/// an exact comparison ended 40 % of the batches one sample early, and the compass at the same
+/// time flushed a one-sample batch (three predicts per 0.1 s instead of two). 1 us is the log's
+/// resolution and 4 ulp of t at 10^9 s.
+inline constexpr double kBatchSlackS = 1e-6;
+
 template <class Model> class ImuBatch {
  public:
   using Input = typename Model::Input;
