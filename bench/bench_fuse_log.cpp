@@ -2,7 +2,9 @@
 // a Section V mixed stream as at_sea_study --write-log writes it (scenario 2, every at-sea effect:
 // GGA + RMC 1 Hz with latency, HDG 10 Hz, VNYMR 50 Hz), held in memory: LogReader -> Replay ->
 // FusionEngine -> NavCsvWriter (10 Hz rows into a discarding stream). Items are sentences. Argument:
-// ukf.covariance_interval. Also the decoder alone and the CSV writer alone, to split the figure.
+// ukf.covariance_interval. BM_FuseLogThreads: the default configuration with the log read and decoded
+// on one thread or on a second (Replay::feed_log's threads), in real time (Google Benchmark's CPU
+// time is the main thread's only). Also the decoder alone and the CSV writer alone, to split the figure.
 // Run: bench_fuse_log --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -83,6 +85,25 @@ void BM_FuseLog(benchmark::State& st) {
   st.counters["rows"] = benchmark::Counter(static_cast<double>(rows) / static_cast<double>(st.iterations()));
 }
 BENCHMARK(BM_FuseLog)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
+
+void BM_FuseLogThreads(benchmark::State& st) {
+  const SeaLog& log = sea_log();
+  const int threads = static_cast<int>(st.range(0));
+  for (auto _ : st) {
+    std::istringstream in(log.text);
+    NullBuf nb;
+    std::ostream out(&nb);
+    FusionEngine engine;
+    Replay<FusionEngine> replay(engine, 10.0);
+    NavCsvWriter csv(out);
+    auto on_state = [&](const NavState& s) { csv.write(s); };
+    replay.feed_log(in, on_state, threads);
+    replay.finish(on_state);
+    benchmark::DoNotOptimize(engine.state());
+  }
+  st.SetItemsProcessed(log.sentences * static_cast<std::int64_t>(st.iterations()));
+}
+BENCHMARK(BM_FuseLogThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_DecodeOnly(benchmark::State& st) {
   const SeaLog& log = sea_log();

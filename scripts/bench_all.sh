@@ -6,7 +6,8 @@
 #         on the mixed stream (GGA/RMC/HDG/VNYMR at 1/1/10/50 Hz) and on its GGA + RMC, the types
 #         both parse (the crate knows neither HDG nor VNYMR);
 #       our paper UKF          vs FilterPy 2.0.0 (PyPI) on the same model, noise and steps;
-#   - fuse_log end to end on a large generated log, in sentences per second.
+#   - fuse_log end to end on a large generated log, in sentences per second, with one thread
+#     (per CPU second) and with two (--threads 2: per wall second).
 # Rates are per CPU second of the process (Google Benchmark's default; the peers measure their
 # own process CPU time), so other work on the machine does not tilt the ratios; wall-clock
 # figures are kept in the JSON too.
@@ -70,13 +71,19 @@ done
 echo "bench_all: FilterPy"
 "$PEERS/venv/bin/python" bench/peers/filterpy_ukf.py "$PEERS/data/ukf_steps.csv" "$(( REPS < 5 ? REPS : 5 ))" > "$OUT/filterpy.json"
 
-echo "bench_all: fuse_log end to end"
+echo "bench_all: fuse_log end to end, one thread and two, alternately"
 lines=$(wc -l < "$PEERS/data/fuse_log.log")
 : > "$OUT/fuse_log_times.txt"
+: > "$OUT/fuse_log_times_2.txt"
 for _ in $(seq "$REPS"); do  # wall, user and system seconds of each run
-  /usr/bin/time -f "%e %U %S" -a -o "$OUT/fuse_log_times.txt" \
-    "$BUILD/examples/fuse_log" --input "$PEERS/data/fuse_log.log" --output "$PEERS/fuse_log.csv" 2> "$PEERS/fuse_log.summary"
+  for th in 1 2; do
+    times="$OUT/fuse_log_times.txt"
+    [ "$th" = 2 ] && times="$OUT/fuse_log_times_2.txt"
+    /usr/bin/time -f "%e %U %S" -a -o "$times" "$BUILD/examples/fuse_log" --threads "$th" \
+      --input "$PEERS/data/fuse_log.log" --output "$PEERS/fuse_log_$th.csv" 2> "$PEERS/fuse_log_$th.summary"
+  done
 done
+cmp -s "$PEERS/fuse_log_1.csv" "$PEERS/fuse_log_2.csv" || { echo "bench_all: fuse_log's CSV differs with two threads" >&2; exit 1; }
 
 /usr/bin/python3 bench/peers/summarize.py "$OUT" "$lines" "$cargo_pkgid" > "$OUT/bench_all.md"
 cat "$OUT/bench_all.md"

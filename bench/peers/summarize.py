@@ -67,15 +67,18 @@ def main():
         key = "sentences_per_s" if "sentences_per_s" in r else "steps_per_s"
         r["rate"] = mmm(r[key])
         res["peers"][name] = r
-    wall, cpu = [], []
-    with open(os.path.join(d, "fuse_log_times.txt")) as f:
-        for line in f:
-            w, u, s = map(float, line.split())
-            wall.append(w)
-            cpu.append(u + s)
-    res["fuse_log"] = {"lines": fuse_lines, "wall_seconds": mmm(wall), "cpu_seconds": mmm(cpu),
-                       "sentences_per_s": mmm([fuse_lines / t for t in cpu]),
-                       "sentences_per_wall_s": mmm([fuse_lines / t for t in wall])}
+    def fuse_log_times(name):
+        wall, cpu = [], []
+        with open(os.path.join(d, name)) as f:
+            for line in f:
+                w, u, s = map(float, line.split())
+                wall.append(w)
+                cpu.append(u + s)
+        return {"lines": fuse_lines, "wall_seconds": mmm(wall), "cpu_seconds": mmm(cpu),
+                "sentences_per_s": mmm([fuse_lines / t for t in cpu]),
+                "sentences_per_wall_s": mmm([fuse_lines / t for t in wall])}
+    res["fuse_log"] = fuse_log_times("fuse_log_times.txt")  # --threads 1
+    res["fuse_log_2_threads"] = fuse_log_times("fuse_log_times_2.txt")
 
     ours_dec = res["ours"]["bench_peer_decoder"]
     ours_mixed = ours_dec["BM_PeerDecoderMixed"]["items_per_second"]["median"]
@@ -94,7 +97,9 @@ def main():
     res["ukf_final_state_max_abs_difference"] = max(abs(a - b) for a, b in zip(fx, ox))
     res["targets"] = {
         "decoder_at_least_1.5x_compiled_peer": res["ratios"]["decoder_vs_rust_nmea_common"] >= 1.5,
-        "fuse_log_at_least_1M_sentences_per_s": res["fuse_log"]["sentences_per_s"]["median"] >= 1e6,
+        "fuse_log_1_thread_at_least_1M_sentences_per_cpu_s": res["fuse_log"]["sentences_per_s"]["median"] >= 1e6,
+        "fuse_log_2_threads_at_least_1M_sentences_per_wall_s":
+            res["fuse_log_2_threads"]["sentences_per_wall_s"]["median"] >= 1e6,
     }
     with open(os.path.join(d, "bench_all.json"), "w") as f:
         json.dump(res, f, indent=2)
@@ -116,8 +121,10 @@ def main():
     print(row("pynmea2, GGA + RMC", P["pynmea2_common"]["rate"], "M sentences/s", 1e-6))
     print(row("our paper UKF, %d steps" % P["filterpy"]["steps"], res["ours"]["bench_peer_ukf"]["BM_PeerUkfSteps"]["items_per_second"], "M steps/s", 1e-6))
     print(row("FilterPy %s UKF, same steps" % P["filterpy"]["filterpy"], P["filterpy"]["rate"], "k steps/s", 1e-3))
-    print(row("fuse_log end to end, %d lines, per CPU second" % fuse_lines, res["fuse_log"]["sentences_per_s"], "M sentences/s", 1e-6))
-    print(row("fuse_log end to end, per wall second", res["fuse_log"]["sentences_per_wall_s"], "M sentences/s", 1e-6))
+    print(row("fuse_log --threads 1 end to end, %d lines, per CPU second" % fuse_lines, res["fuse_log"]["sentences_per_s"], "M sentences/s", 1e-6))
+    print(row("fuse_log --threads 1, per wall second", res["fuse_log"]["sentences_per_wall_s"], "M sentences/s", 1e-6))
+    print(row("fuse_log --threads 2, per wall second", res["fuse_log_2_threads"]["sentences_per_wall_s"], "M sentences/s", 1e-6))
+    print(row("fuse_log --threads 2, per CPU second", res["fuse_log_2_threads"]["sentences_per_s"], "M sentences/s", 1e-6))
     print("\n| ratio (medians) | value |\n|---|---|")
     for k, v in res["ratios"].items():
         print("| %s | %.2f |" % (k, v))
