@@ -11,12 +11,17 @@
 //     the engine has not confirmed -- must not move the grid), and finish() emits nothing past
 //     the engine's time. (A rejected sentence's receive time does move the grid within jump_s:
 //     the time passed even if the content was corrupt.)
+//   - feed_log with two threads (replay_pipeline.hpp) emits the same states, bit for bit, and
+//     ends with the same replay, decoder and engine counters as with one.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include <usv_fusion/engine.hpp>
 #include <usv_fusion/replay.hpp>
@@ -38,6 +43,41 @@ void check_state(const NavState& s) {
     FUZZ_CHECK((s.covariance.diagonal().array() >= 0.0).all());
     FUZZ_CHECK(s.heading_deg >= 0.0 && s.heading_deg < 360.0);
   }
+}
+/// Everything feed_log(in, on_state, threads) gives: the states' values and the counters.
+struct Run {
+  std::vector<double> values;
+  ReplayCounters replay;
+  nmea::DecodeCounters decoder;
+  EngineCounters engine;
+};
+Run run_feed_log(const std::string& text, int threads) {
+  std::istringstream in{text};
+  FusionEngine engine;
+  Replay<FusionEngine> replay(engine, 10.0);
+  Run r;
+  auto on_state = [&r](const NavState& s) {
+    r.values.insert(r.values.end(), {s.t, s.lat_deg, s.lon_deg, s.east_m, s.north_m, s.ve_mps, s.vn_mps, s.yaw_rad,
+                                     s.std_east_m, s.std_north_m, s.std_heading_deg, static_cast<double>(s.flags)});
+  };
+  replay.feed_log(in, on_state, threads);
+  replay.finish(on_state);
+  r.replay = replay.counters();
+  r.decoder = replay.decoder().counters();
+  r.engine = engine.counters();
+  return r;
+}
+template <class T> bool same_bytes(const T& a, const T& b) {
+  static_assert(std::has_unique_object_representations_v<T>, "compared byte by byte");
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+void check_threads_agree(const std::string& text) {
+  const Run one = run_feed_log(text, 1), two = run_feed_log(text, 2);
+  FUZZ_CHECK(one.values.size() == two.values.size());
+  FUZZ_CHECK(one.values.empty() ||
+             std::memcmp(one.values.data(), two.values.data(), one.values.size() * sizeof(double)) == 0);
+  FUZZ_CHECK(same_bytes(one.replay, two.replay) && same_bytes(one.decoder, two.decoder) &&
+             same_bytes(one.engine, two.engine));
 }
 }  // namespace
 
@@ -72,5 +112,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_CHECK(replay.counters().outputs == states);
   FUZZ_CHECK(engine.counters().samples() == replay.counters().samples);
   if (engine.initialised()) check_state(engine.state_at(engine.time() + 0.5));
+  check_threads_agree(std::string(reinterpret_cast<const char*>(data), size));
   return 0;
 }
