@@ -63,24 +63,28 @@ template <class C> void set_interval(C& c, int n) {
   if constexpr (has_interval<C>::value) c.covariance_interval = n;
 }
 
+/// The log through Replay (threads: Replay::feed_log's) into CSV rows that are formatted and
+/// discarded; the rows written.
+std::int64_t replay_once(const SeaLog& log, const EngineConfig& cfg, int threads) {
+  std::istringstream in(log.text);
+  NullBuf nb;
+  std::ostream out(&nb);
+  FusionEngine engine(cfg);
+  Replay<FusionEngine> replay(engine, 10.0);
+  NavCsvWriter csv(out);
+  auto on_state = [&](const NavState& s) { csv.write(s); };
+  replay.feed_log(in, on_state, threads);
+  replay.finish(on_state);
+  benchmark::DoNotOptimize(engine.state());
+  return static_cast<std::int64_t>(csv.written());
+}
+
 void BM_FuseLog(benchmark::State& st) {
   const SeaLog& log = sea_log();
   EngineConfig cfg;
   set_interval(cfg.ukf, static_cast<int>(st.range(0)));
   std::int64_t rows = 0;
-  for (auto _ : st) {
-    std::istringstream in(log.text);
-    NullBuf nb;
-    std::ostream out(&nb);
-    FusionEngine engine(cfg);
-    Replay<FusionEngine> replay(engine, 10.0);
-    NavCsvWriter csv(out);
-    auto on_state = [&](const NavState& s) { csv.write(s); };
-    replay.feed_log(in, on_state);
-    replay.finish(on_state);
-    rows += static_cast<std::int64_t>(csv.written());
-    benchmark::DoNotOptimize(engine.state());
-  }
+  for (auto _ : st) rows += replay_once(log, cfg, 1);
   st.SetItemsProcessed(log.sentences * static_cast<std::int64_t>(st.iterations()));
   st.counters["rows"] = benchmark::Counter(static_cast<double>(rows) / static_cast<double>(st.iterations()));
 }
@@ -88,19 +92,9 @@ BENCHMARK(BM_FuseLog)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
 
 void BM_FuseLogThreads(benchmark::State& st) {
   const SeaLog& log = sea_log();
+  const EngineConfig cfg;
   const int threads = static_cast<int>(st.range(0));
-  for (auto _ : st) {
-    std::istringstream in(log.text);
-    NullBuf nb;
-    std::ostream out(&nb);
-    FusionEngine engine;
-    Replay<FusionEngine> replay(engine, 10.0);
-    NavCsvWriter csv(out);
-    auto on_state = [&](const NavState& s) { csv.write(s); };
-    replay.feed_log(in, on_state, threads);
-    replay.finish(on_state);
-    benchmark::DoNotOptimize(engine.state());
-  }
+  for (auto _ : st) replay_once(log, cfg, threads);
   st.SetItemsProcessed(log.sentences * static_cast<std::int64_t>(st.iterations()));
 }
 BENCHMARK(BM_FuseLogThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -71,8 +71,7 @@ template <class T, std::size_t kChunk = 256, std::size_t kChunks = 4> class Repl
     } catch (...) {
       producer_error_ = std::current_exception();  // read by run() after join()
     }
-    if (chunk) hand_over(n, true);
-    else finish();
+    hand_over(chunk ? n : 0, true);
   }
 
   /// The next free chunk, or nullptr once the consumer has stopped.
@@ -83,20 +82,16 @@ template <class T, std::size_t kChunk = 256, std::size_t kChunks = 4> class Repl
     return &items_[(filled_ % kChunks) * kChunk];
   }
 
+  /// The acquired chunk with its n items to the consumer (n == 0: nothing, its slot stays free),
+  /// and whether it is the last.
   void hand_over(std::size_t n, bool last) {
     {
       std::lock_guard<std::mutex> lock(m_);
-      counts_[filled_ % kChunks] = n;
-      ++filled_;
+      if (n > 0) {
+        counts_[filled_ % kChunks] = n;
+        ++filled_;
+      }
       done_ = last;
-    }
-    cv_.notify_all();
-  }
-
-  void finish() {  // the end, with no chunk in hand
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      done_ = true;
     }
     cv_.notify_all();
   }

@@ -82,7 +82,8 @@ void check_threads_agree(const std::string& text) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::istringstream in{std::string(reinterpret_cast<const char*>(data), size)};
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::istringstream in{text};
   FusionEngine engine;
   constexpr double kRate = 10.0;
   Replay<FusionEngine> replay(engine, kRate);
@@ -112,6 +113,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_CHECK(replay.counters().outputs == states);
   FUZZ_CHECK(engine.counters().samples() == replay.counters().samples);
   if (engine.initialised()) check_state(engine.state_at(engine.time() + 0.5));
-  check_threads_agree(std::string(reinterpret_cast<const char*>(data), size));
+  check_threads_agree(text);
   return 0;
 }
