@@ -18,6 +18,11 @@ option(USV_FUSION_SANITIZE "Build everything with AddressSanitizer + UndefinedBe
 option(USV_FUSION_COVERAGE "Instrument everything for gcov line and branch coverage" OFF)
 option(USV_FUSION_BUILD_FUZZERS "Build the libFuzzer targets in test/fuzz/ (needs clang)" OFF)
 option(USV_FUSION_STRICT "The project's own code: -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror" OFF)
+# Code for the building machine's CPU (-march=native: AVX2/AVX-512 and FMA on x86-64), for the
+# machine that replays logs or an on-board build. Off by default: the binaries then run only on
+# that CPU model or newer, and every library that shares Eigen types with them must be built with
+# the same flags (Eigen's alignment differs with AVX), so the ROS node keeps the default.
+option(USV_FUSION_NATIVE "Tune the project's programs for this machine's CPU (-march=native; not portable)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -33,6 +38,9 @@ endif()
 if(USV_FUSION_COVERAGE)
   add_compile_options(--coverage -O0 -fno-inline -fprofile-update=atomic)
   add_link_options(--coverage)
+endif()
+if(USV_FUSION_NATIVE)
+  add_compile_options(-march=native)
 endif()
 
 # The library: headers only, depends on Eigen.

@@ -7,7 +7,9 @@
 #         both parse (the crate knows neither HDG nor VNYMR);
 #       our paper UKF          vs FilterPy 2.0.0 (PyPI) on the same model, noise and steps;
 #   - fuse_log end to end on a large generated log, in sentences per second, with one thread
-#     (per CPU second) and with two (--threads 2: per wall second).
+#     (per CPU second) and with two (--threads 2: per wall second); and with two threads built for
+#     this CPU (-DUSV_FUSION_NATIVE=ON, in $BUILD-native; USV_FUSION_BENCH_NATIVE=0 skips it),
+#     whose CSV must be the portable build's, byte for byte.
 # Rates are per CPU second of the process (Google Benchmark's default; the peers measure their
 # own process CPU time), so other work on the machine does not tilt the ratios; wall-clock
 # figures are kept in the JSON too.
@@ -28,12 +30,17 @@ JOBS=${JOBS:-$(nproc)}
 OUT="$PEERS/results"
 mkdir -p "$OUT" "$PEERS/data"
 
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+. scripts/ccache.sh
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUSV_FUSION_BUILD_TESTS=OFF "${launcher[@]}" >/dev/null
 ours=(bench_nmea bench_ukf bench_engine)
 [ "$peers_only" -eq 0 ] || ours=()
 ninja -C "$BUILD" -j"$JOBS" "${ours[@]}" bench_peer_decoder bench_peer_ukf make_stream fuse_log
+native=${USV_FUSION_BENCH_NATIVE:-1}
+if [ "$native" = 1 ]; then
+  cmake -S . -B "$BUILD-native" -G Ninja -DCMAKE_BUILD_TYPE=Release -DUSV_FUSION_NATIVE=ON \
+    -DUSV_FUSION_BUILD_TESTS=OFF -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+  ninja -C "$BUILD-native" -j"$JOBS" fuse_log
+fi
 
 echo "bench_all: writing the streams"
 "$BUILD/bench/peers/make_stream" "$PEERS/data" > "$OUT/streams.json"
@@ -71,19 +78,25 @@ done
 echo "bench_all: FilterPy"
 "$PEERS/venv/bin/python" bench/peers/filterpy_ukf.py "$PEERS/data/ukf_steps.csv" "$(( REPS < 5 ? REPS : 5 ))" > "$OUT/filterpy.json"
 
-echo "bench_all: fuse_log end to end, one thread and two, alternately"
+echo "bench_all: fuse_log end to end, one thread, two, and two built for this CPU, alternately"
 lines=$(wc -l < "$PEERS/data/fuse_log.log")
-: > "$OUT/fuse_log_times.txt"
-: > "$OUT/fuse_log_times_2.txt"
+variants=(1 2)
+[ "$native" = 1 ] && variants+=(native_2)
+rm -f "$OUT"/fuse_log_times*.txt
 for _ in $(seq "$REPS"); do  # wall, user and system seconds of each run
-  for th in 1 2; do
-    times="$OUT/fuse_log_times.txt"
-    [ "$th" = 2 ] && times="$OUT/fuse_log_times_2.txt"
-    /usr/bin/time -f "%e %U %S" -a -o "$times" "$BUILD/examples/fuse_log" --threads "$th" \
-      --input "$PEERS/data/fuse_log.log" --output "$PEERS/fuse_log_$th.csv" 2> "$PEERS/fuse_log_$th.summary"
+  for v in "${variants[@]}"; do
+    times="$OUT/fuse_log_times_$v.txt" build="$BUILD" th=${v#native_}
+    [ "$v" = 1 ] && times="$OUT/fuse_log_times.txt"
+    [ "$v" = native_2 ] && build="$BUILD-native"
+    /usr/bin/time -f "%e %U %S" -a -o "$times" "$build/examples/fuse_log" --threads "$th" \
+      --input "$PEERS/data/fuse_log.log" --output "$PEERS/fuse_log_$v.csv" 2> "$PEERS/fuse_log_$v.summary"
   done
 done
 cmp -s "$PEERS/fuse_log_1.csv" "$PEERS/fuse_log_2.csv" || { echo "bench_all: fuse_log's CSV differs with two threads" >&2; exit 1; }
+if [ "$native" = 1 ] && ! cmp -s "$PEERS/fuse_log_1.csv" "$PEERS/fuse_log_native_2.csv"; then
+  echo "bench_all: fuse_log's CSV differs in the build for this CPU" >&2
+  exit 1
+fi
 
 /usr/bin/python3 bench/peers/summarize.py "$OUT" "$lines" "$cargo_pkgid" > "$OUT/bench_all.md"
 cat "$OUT/bench_all.md"

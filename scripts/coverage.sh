@@ -14,8 +14,7 @@ BUILD=${BUILD:-build-cov}
 JOBS=${JOBS:-$(nproc)}
 root=$(pwd)
 if [ "${1:-}" != "--report" ]; then
-  launcher=()
-  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  . scripts/ccache.sh
   cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DUSV_FUSION_COVERAGE=ON \
     -DUSV_FUSION_BUILD_BENCHMARKS=OFF "${launcher[@]}" ${CMAKE_ARGS:-} >/dev/null
   ninja -C "$BUILD" -j"$JOBS"

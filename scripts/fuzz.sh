@@ -43,12 +43,7 @@ if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev
 fi
-launcher=()
-if command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  # Hits across clones of the same commit (CI clones afresh): paths relative to the checkout.
-  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
-fi
+. scripts/ccache.sh
 configure() {  # build folder, sanitizers
   cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
     -DUSV_FUSION_BUILD_FUZZERS=ON -DUSV_FUSION_FUZZ_SANITIZERS="$2" -DUSV_FUSION_BUILD_TESTS=OFF \

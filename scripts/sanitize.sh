@@ -11,12 +11,7 @@ cd "$(dirname "$0")/.."
 export PATH=/usr/bin:$PATH
 BUILD=${BUILD:-build-asan}
 JOBS=${JOBS:-$(nproc)}
-launcher=()
-if command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  # Hits across clones of the same commit (CI clones afresh): paths relative to the checkout.
-  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
-fi
+. scripts/ccache.sh
 
 # Debug: assertions (ours and Eigen's) stay on; the option adds -O1 -g1 and the sanitizers, and
 # compiles the engines once (USV_FUSION_EXTERN_TEMPLATES). STRICT (default ON) adds

@@ -38,12 +38,7 @@ fi
 
 echo "setup: building with colcon"
 # ccache: a rebuild, or a fresh clone of a commit built before (CI), compiles only what changed.
-# Paths relative to the checkout make the clones' objects alike; USV_FUSION_CCACHE=0 turns it off.
-launcher=()
-if [ "${USV_FUSION_CCACHE:-1}" = 1 ] && command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(pwd)} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
-fi
+. scripts/ccache.sh
 # The library (root) and the ROS package nested in ros_wrapper/: name both, so that discovery
 # finds the nested package after the first build too.
 colcon build --base-paths . ros_wrapper --event-handlers console_cohesion+ \

@@ -77,6 +77,21 @@ TEST(ImuBatch, ClearedBatchIsNotPendingAndStartsAtTheNextInterval) {
   EXPECT_NEAR(b.input().yaw_rate, 0.1, 1e-15);
 }
 
+TEST(ImuBatch, FullOnlyPastItsSpanAndTheRoundingOfTheTimes) {
+  ImuBatch<Model> b;
+  EXPECT_FALSE(b.full_before(1e9, 0.1)) << "an empty batch is never full";
+  const double t0 = 1234.56;
+  b.add(t0, 0.02, Input{1, 0, 0});
+  const double t_end = 1234.66;  // 0.1 s after t0 in decimal: 1234.66 - 1234.56 > 0.1 in binary
+  ASSERT_GT(t_end - t0, 0.1) << "the case this test is about: a span a few ulp over batch_s";
+  EXPECT_FALSE(b.full_before(t_end, 0.1)) << "batch_s to the rounding of t is not over it";
+  EXPECT_FALSE(b.full_before(t0 + 0.1 + 0.5 * kBatchSlackS, 0.1));
+  EXPECT_TRUE(b.full_before(t0 + 0.1 + 2.0 * kBatchSlackS, 0.1));
+  EXPECT_TRUE(b.full_before(1234.68, 0.1)) << "one sample past batch_s is full";
+  b.clear();
+  EXPECT_FALSE(b.full_before(1234.68, 0.1));
+}
+
 namespace {
 eval::RunResult at_sea_run(std::uint64_t seed, double batch_s) {
   eval::RunOptions o;

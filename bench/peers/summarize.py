@@ -79,6 +79,9 @@ def main():
                 "sentences_per_wall_s": mmm([fuse_lines / t for t in wall])}
     res["fuse_log"] = fuse_log_times("fuse_log_times.txt")  # --threads 1
     res["fuse_log_2_threads"] = fuse_log_times("fuse_log_times_2.txt")
+    native = os.path.exists(os.path.join(d, "fuse_log_times_native_2.txt"))  # -DUSV_FUSION_NATIVE=ON
+    if native:
+        res["fuse_log_native_2_threads"] = fuse_log_times("fuse_log_times_native_2.txt")
 
     ours_dec = res["ours"]["bench_peer_decoder"]
     ours_mixed = ours_dec["BM_PeerDecoderMixed"]["items_per_second"]["median"]
@@ -101,6 +104,9 @@ def main():
         "fuse_log_2_threads_at_least_1M_sentences_per_wall_s":
             res["fuse_log_2_threads"]["sentences_per_wall_s"]["median"] >= 1e6,
     }
+    if native:
+        res["targets"]["fuse_log_native_2_threads_at_least_1M_sentences_per_wall_s"] = \
+            res["fuse_log_native_2_threads"]["sentences_per_wall_s"]["median"] >= 1e6
     with open(os.path.join(d, "bench_all.json"), "w") as f:
         json.dump(res, f, indent=2)
 
@@ -125,6 +131,9 @@ def main():
     print(row("fuse_log --threads 1, per wall second", res["fuse_log"]["sentences_per_wall_s"], "M sentences/s", 1e-6))
     print(row("fuse_log --threads 2, per wall second", res["fuse_log_2_threads"]["sentences_per_wall_s"], "M sentences/s", 1e-6))
     print(row("fuse_log --threads 2, per CPU second", res["fuse_log_2_threads"]["sentences_per_s"], "M sentences/s", 1e-6))
+    if native:
+        print(row("fuse_log --threads 2 built for this CPU (USV_FUSION_NATIVE), per wall second",
+                  res["fuse_log_native_2_threads"]["sentences_per_wall_s"], "M sentences/s", 1e-6))
     print("\n| ratio (medians) | value |\n|---|---|")
     for k, v in res["ratios"].items():
         print("| %s | %.2f |" % (k, v))

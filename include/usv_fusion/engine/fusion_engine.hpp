@@ -290,8 +290,7 @@ template <class Filter> class BasicFusionEngine {
     if (imu_interval || t > time()) settle();  // the filter moves, or an IMU event is recorded
     if (initialised_ && t > time()) {
       if (imu_interval && cfg_.imu.batch_s > 0.0 && propagator_.fresh(t)) {  // into the batch
-        const bool full = batch_.pending() && t - batch_.start() > cfg_.imu.batch_s + kBatchSlackS;
-        if (full && !flush()) return filter_fault(t);
+        if (batch_.full_before(t, cfg_.imu.batch_s) && !flush()) return filter_fault(t);
         batch_.add(time(), t - time(), *imu_interval);
         time_.commit(t);
         return std::nullopt;

@@ -36,6 +36,9 @@ template <class Model> class ImuBatch {
   /// start() while pending(), else t.
   double start_or(double t) const { return pending() ? t0_ : t; }
   double span() const { return span_; }
+  /// A sample at t would make the pending batch longer than batch_s (past its rounding,
+  /// kBatchSlackS): the batch is full and is predicted first.
+  bool full_before(double t, double batch_s) const { return pending() && t - t0_ > batch_s + kBatchSlackS; }
   void clear() {
     span_ = phi_ = dvx_ = dvy_ = 0.0;
   }
