@@ -41,6 +41,11 @@ if(USV_FUSION_COVERAGE)
 endif()
 if(USV_FUSION_NATIVE)
   add_compile_options(-march=native)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics (_mm256_undefined_pd,
+    # inlined into Eigen's kernels): not our code, and an error under USV_FUSION_STRICT.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # The library: headers only, depends on Eigen.

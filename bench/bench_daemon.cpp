@@ -264,8 +264,8 @@ void BM_DaemonLatencyAndCpu(benchmark::State& state) {
       std::ifstream in(dir / "rec.log");
       for (std::string l; std::getline(in, l);) {
         if (l.empty() || l[0] == '#') continue;
-        const auto a = l.find(' '), b = l.find(' ', a + 1);
-        stamp[l.substr(b + 1) + "\r\n"] = std::stod(l.substr(0, a));
+        const auto sp1 = l.find(' '), sp2 = l.find(' ', sp1 + 1);  // "<t> <source> <sentence>"
+        stamp[l.substr(sp2 + 1) + "\r\n"] = std::stod(l.substr(0, sp1));
       }
     }
     lat_us.clear();

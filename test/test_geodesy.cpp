@@ -1,6 +1,7 @@
 // Geodesy against GeographicLib's LocalCartesian (test-only dependency), plus round trips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -132,6 +133,41 @@ TEST(Geodesy, FromEnIsExactInverseOfToEn) {
       EXPECT_LT((en2 - en).norm(), 1e-6) << d.name << " " << o.east << " " << o.north;
     }
   }
+}
+
+TEST(Geodesy, FromEnNewtonAgreesWithTheSearchAlongUpToTheRoundingOfEcef) {
+  // from_en (Newton on lat, lon) and from_en_along_up (the search along the up line) are two ways
+  // to the same point: they agree, and invert to_en, to the ECEF coordinates' rounding (~1e-9 m).
+  double worst = 0.0;
+  for (const auto& d : datums()) {
+    const LocalTangentPlane ltp(d.lat, d.lon, d.h);
+    for (const auto& o : offsets()) {
+      const Eigen::Vector2d en(o.east, o.north);
+      const auto a = ltp.from_en(en), b = ltp.from_en_along_up(en);
+      EXPECT_LT((ltp.to_en(a) - en).norm(), 1e-8) << d.name << " " << o.east << " " << o.north;
+      const double apart = (ltp.to_en(a) - ltp.to_en(b)).norm();
+      EXPECT_LT(apart, 1e-8) << d.name << " " << o.east << " " << o.north;
+      EXPECT_GT(a.lon_deg, -180.0) << d.name;
+      EXPECT_LE(a.lon_deg, 180.0) << d.name;
+      worst = std::max(worst, apart);
+    }
+  }
+  EXPECT_GT(worst, 0.0) << "the two methods should not be the same code";
+}
+
+TEST(Geodesy, FromEnNearThePolesAndAcrossTheAntimeridian) {
+  for (const double lat0 : {89.5, 89.995, 90.0, -90.0}) {  // cos(lat0) < 0.01: the search along up
+    const LocalTangentPlane ltp(lat0, 30.0, 0.0);
+    for (const auto& o : offsets()) {
+      const Eigen::Vector2d en(o.east, o.north);
+      const auto p = ltp.from_en(en);
+      EXPECT_LT((ltp.to_en(p) - en).norm(), 1e-6) << lat0 << " " << o.east << " " << o.north;
+    }
+  }
+  const LocalTangentPlane ltp(10.0, 179.99, 0.0);
+  const auto east = ltp.from_en(Eigen::Vector2d(5000.0, 0.0));  // 0.0457 deg east: past 180
+  EXPECT_NEAR(east.lon_deg, -179.9643, 1e-3);
+  EXPECT_LT((ltp.to_en(east) - Eigen::Vector2d(5000.0, 0.0)).norm(), 1e-8);
 }
 
 TEST(Geodesy, ReverseAtZeroUpIsNotFromEn) {

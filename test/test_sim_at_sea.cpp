@@ -130,11 +130,13 @@ TEST(SimAtSea, PaperDefaultsWriteTheSameBytesAsBeforeTheEffects) {
   // Hashes of the log (source, receive time, sentence) and of the truth, computed on main at
   // beb5f71 (before sim/hull.hpp and the at-sea effects existed), Debian bookworm x86-64 (glibc libm).
   // The at-sea parameters all default to off, and off they must change nothing.
+  // The truth hashes were pinned again when LocalTangentPlane::from_en became Newton on (lat, lon):
+  // the truth's lat/lon moved by under 1e-8 m (test_geodesy); the log hashes are still beb5f71's.
   struct Case { Scenario sc; std::uint64_t seed; bool faults; std::uint64_t log, truth; };
-  const Case cases[] = {{scenario1(), 0, false, 0xa3c40cc76ba16432ULL, 0xe880c68c3ade56a8ULL},
-                        {scenario1(), 1, true, 0xdfadb1118280b38aULL, 0xe880c68c3ade56a8ULL},
-                        {scenario2(), 7, false, 0x563afd2e7ce91379ULL, 0x608880802e421c84ULL},
-                        {scenario2(), 42, true, 0x398d62f23741294cULL, 0x608880802e421c84ULL}};
+  const Case cases[] = {{scenario1(), 0, false, 0xa3c40cc76ba16432ULL, 0xebf9a068c6143affULL},
+                        {scenario1(), 1, true, 0xdfadb1118280b38aULL, 0xebf9a068c6143affULL},
+                        {scenario2(), 7, false, 0x563afd2e7ce91379ULL, 0x5ab78cd69b644f35ULL},
+                        {scenario2(), 42, true, 0x398d62f23741294cULL, 0x5ab78cd69b644f35ULL}};
   for (const auto& c : cases) {
     SimConfig cfg;
     if (c.faults) cfg.faults = issue3_faults(make_trajectory(c.sc).duration());

@@ -86,6 +86,11 @@ class LocalTangentPlane {
     r_ << -so, co, 0.0,
           -sl * co, -sl * so, cl,
           cl * co, cl * so, sl;
+    const double w2 = 1.0 - wgs84::kE2 * sl * sl;
+    const double n0 = wgs84::kA / std::sqrt(w2), m0 = n0 * (1.0 - wgs84::kE2) / w2;
+    near_pole_ = !(cl >= 0.01);
+    lat_per_north_ = 1.0 / (m0 + h0_m);
+    lon_per_east_ = near_pole_ ? 0.0 : 1.0 / ((n0 + h0_m) * cl);
   }
 
   double lat0_deg() const { return lat0_; }
@@ -109,11 +114,49 @@ class LocalTangentPlane {
   }
   Eigen::Vector2d to_en(const LatLon& p) const { return to_en(p.lat_deg, p.lon_deg); }
 
-  /// Exact inverse of to_en: the point at height h0 whose (east, north) is `en`. The tangent
-  /// plane rises above the ellipsoid (~31 m at 20 km), so search along the local up line
-  /// (east, north, u) for the u at which the geodetic height is h0; dh/du = cos(angle between the
-  /// two normals) ~ 1, so one or two Newton steps reach a horizontal error < 1e-8 m.
+  /// Exact inverse of to_en: the point at height h0 whose (east, north) is `en`; to_en of it is
+  /// `en` to ~1e-9 m, the rounding of the ECEF coordinates. Newton's method on (lat, lon), whose
+  /// Jacobian is exact: d(ECEF)/d(lat) = (M + h0) times the local north, d(ECEF)/d(lon) =
+  /// (N + h0) cos(lat) times the local east (M, N: the radii of curvature). From the plane's
+  /// first-order map it takes one or two steps within 20 km, each one sin/cos of lat and of lon;
+  /// from_en_along_up's search cost about 8 atan2 (a quarter of fuse_log's output rows). Within
+  /// about 60 km of a pole, where lon is ill-conditioned, and should a step not converge: that search.
   LatLon from_en(const Eigen::Vector2d& en) const {
+    if (near_pole_) return from_en_along_up(en);
+    using namespace wgs84;
+    double lat = deg2rad(lat0_) + en.y() * lat_per_north_, lon = deg2rad(lon0_) + en.x() * lon_per_east_;
+    for (int i = 0; i < 6; ++i) {
+      const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
+      const double w2 = 1.0 - kE2 * sl * sl;
+      const double n = kA / std::sqrt(w2), m = n * (1.0 - kE2) / w2;
+      const Eigen::Vector3d d =
+          Eigen::Vector3d((n + h0_) * cl * co, (n + h0_) * cl * so, (n * (1.0 - kE2) + h0_) * sl) - origin_;
+      const double re = en.x() - r_.row(0).dot(d), rn = en.y() - r_.row(1).dot(d);
+      const Eigen::Vector3d d_lat = (m + h0_) * Eigen::Vector3d(-sl * co, -sl * so, cl);
+      const Eigen::Vector3d d_lon = (n + h0_) * cl * Eigen::Vector3d(-so, co, 0.0);
+      const double a = r_.row(0).dot(d_lat), b = r_.row(0).dot(d_lon);  // d(east, north)/d(lat, lon)
+      const double c = r_.row(1).dot(d_lat), e = r_.row(1).dot(d_lon);
+      const double det = a * e - b * c;
+      const double step_lat = (e * re - b * rn) / det, step_lon = (a * rn - c * re) / det;
+      if (!std::isfinite(step_lat) || !std::isfinite(step_lon)) break;
+      lat += step_lat;
+      lon += step_lon;
+      // Quadratic convergence: after a step below 1e-9 rad (6 mm) the error is ~1e-18 rad.
+      if (std::abs(step_lat) + std::abs(step_lon) < 1e-9) {
+        double lon_deg = rad2deg(lon);
+        if (lon_deg > 180.0) lon_deg -= 360.0;
+        if (lon_deg <= -180.0) lon_deg += 360.0;
+        return {rad2deg(lat), lon_deg};
+      }
+    }
+    return from_en_along_up(en);
+  }
+
+  /// from_en by a search along the local up line (east, north, u) for the u at which the geodetic
+  /// height is h0 (the tangent plane rises above the ellipsoid, ~31 m at 20 km); dh/du = cos(angle
+  /// between the two normals) ~ 1, so one or two Newton steps reach a horizontal error < 1e-8 m.
+  /// Defined at the poles too; from_en uses it there (test_geodesy compares the two).
+  LatLon from_en_along_up(const Eigen::Vector2d& en) const {
     const Eigen::Vector3d base = origin_ + r_.transpose() * Eigen::Vector3d(en.x(), en.y(), 0.0);
     const Eigen::Vector3d up = r_.row(2).transpose();
     // Start from the sphere's sag below the plane, -(e^2 + n^2) / 2R, so one or two steps suffice.
@@ -135,6 +178,9 @@ class LocalTangentPlane {
   double lat0_, lon0_, h0_;
   Eigen::Vector3d origin_;
   Eigen::Matrix3d r_;  // ECEF -> ENU rotation
+  // from_en's start: the plane's first-order map at the datum, 1 / (M0 + h0) and 1 / ((N0 + h0) cos lat0).
+  double lat_per_north_ = 0.0, lon_per_east_ = 0.0;
+  bool near_pole_ = false;  // cos(lat0) < 0.01: from_en searches along up
 };
 
 }  // namespace usv_fusion

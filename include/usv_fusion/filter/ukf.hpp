@@ -133,9 +133,18 @@ template <class Model> class Ukf {
   template <int K> Eigen::Matrix<Scalar, K, K> covariance_block() const {
     static_assert(K >= 1 && K <= kHead, "covariance_block: K must be within the head states");
     if (pending_ == 0) return P_.template topLeftCorner<K, K>();
-    SetMatrix Rf;
-    sigma_residuals<Model>(Y_, x_, Rf);
-    const Eigen::Matrix<Scalar, kSet, K> Rt = Rf.template topRows<K>().transpose();
+    Eigen::Matrix<Scalar, kSet, K> Rt;
+    if constexpr (detail::angle_index<Model, kN>::value >= 0) {  // sigma_residuals' arithmetic, K rows of it
+      constexpr int a = detail::angle_index<Model, kN>::value;
+      Rt = (Y_.template topRows<K>().colwise() - x_.template head<K>()).transpose();
+      if constexpr (a < K) {
+        for (int i = 0; i < kSet; ++i) Rt(i, a) = wrap_pi(Rt(i, a));
+      }
+    } else {
+      SetMatrix Rf;
+      sigma_residuals<Model>(Y_, x_, Rf);
+      Rt = Rf.template topRows<K>().transpose();
+    }
     return head_block<K>(Rt, wh_.wc.asDiagonal() * Rt);
   }
   /// Predicts since the last factorisation of P (0 .. covariance_interval - 1).
