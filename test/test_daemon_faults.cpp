@@ -211,11 +211,17 @@ TEST(DaemonFaults, LogSourcePlaysEveryLineOfItsSensorFromStart) {
     return device(st, "gps")["finished"] == true && device(st, "compass")["finished"] == true &&
            device(st, "imu")["finished"] == true;
   }, 20));
+  // The fusion task decodes what the readers forwarded and may trail them (it did by 553 lines in
+  // an -O0 coverage build on a loaded machine): wait for it, then every line must be there.
+  const bool drained = eventually([&] {
+    return c.status()["fusion"]["decoder"]["accepted_total"].get<std::size_t>() >= recs.size();
+  }, 20);
   const auto st = c.status();
   for (const char* role : {"gps", "compass", "imu"}) {
     EXPECT_EQ(u64(device(st, role), "lines"), per_role[role]) << role;
     EXPECT_EQ(u64(device(st, role), "forwarded"), per_role[role]) << role;
   }
+  EXPECT_TRUE(drained) << "the fusion task did not decode every forwarded line in 20 s";
   EXPECT_TRUE(st["fusion"]["initialised"].get<bool>());
   EXPECT_EQ(st["fusion"]["decoder"]["accepted_total"].get<std::size_t>(), recs.size());
   EXPECT_EQ(d.terminate(), 0);
