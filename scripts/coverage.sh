@@ -16,11 +16,8 @@ root=$(pwd)
 # gcovr is not among setup.sh's packages (the README's commands do not need it): install it before
 # the long instrumented build, or say why not.
 if ! command -v gcovr >/dev/null; then
-  if [ "$(id -u)" -eq 0 ] || command -v sudo >/dev/null; then
-    SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-    echo "coverage: installing gcovr"
-    $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends gcovr
-  fi
+  . scripts/apt.sh
+  apt_install coverage gcovr || true
   command -v gcovr >/dev/null || { echo "coverage: gcovr is needed (apt-get install gcovr)" >&2; exit 1; }
 fi
 if [ "${1:-}" != "--report" ]; then

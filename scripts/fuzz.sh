@@ -38,11 +38,8 @@ done
 [ -n "$mode" ] || { echo "usage: $0 --ci | --long HOURS | --runs N [--only t1,t2] [--fast]" >&2; exit 2; }
 
 # Debian's clang and its libFuzzer runtime: installed here when missing (setup.sh does not need them).
-if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev
-fi
+. scripts/apt.sh
+apt_install fuzz clang libclang-rt-14-dev
 . scripts/ccache.sh
 configure() {  # build folder, sanitizers
   cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \

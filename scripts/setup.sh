@@ -19,16 +19,8 @@ PACKAGES=(
   python3-tf2-msgs python3-rosgraph-msgs
 )
 
-missing=()
-for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+. scripts/apt.sh
+apt_install setup "${PACKAGES[@]}"
 
 # ROS (roslaunch, rostest) needs "localhost" to resolve; a minimal system may have no /etc/hosts.
 if ! getent hosts localhost >/dev/null 2>&1 && [ ! -e /etc/hosts ] && [ "$(id -u)" -eq 0 ]; then

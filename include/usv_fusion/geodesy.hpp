@@ -31,18 +31,35 @@ struct LatLon {
   double lon_deg = 0.0;
 };
 
+/// The two radii of curvature for sin(phi): prime vertical N = a / W and meridian
+/// M = N (1 - e^2) / W^2, W^2 = 1 - e^2 sin^2(phi).
+struct CurvatureRadii {
+  double prime_vertical = 0.0, meridian = 0.0;
+};
+inline CurvatureRadii wgs84_radii(double sin_lat) {
+  const double w2 = 1.0 - wgs84::kE2 * sin_lat * sin_lat;
+  const double n = wgs84::kA / std::sqrt(w2);
+  return {n, n * (1.0 - wgs84::kE2) / w2};
+}
+
 /// Prime-vertical radius of curvature N(phi) for sin(phi).
-inline double wgs84_prime_vertical_radius(double sin_lat) {
-  return wgs84::kA / std::sqrt(1.0 - wgs84::kE2 * sin_lat * sin_lat);
+inline double wgs84_prime_vertical_radius(double sin_lat) { return wgs84_radii(sin_lat).prime_vertical; }
+
+/// Sines and cosines of a latitude (sl, cl) and a longitude (so, co).
+struct LatLonTrig {
+  double sl = 0.0, cl = 1.0, so = 0.0, co = 1.0;
+};
+
+/// Geodetic -> ECEF from the sines and cosines, with N(lat) given (the one place of the formula).
+inline Eigen::Vector3d geodetic_to_ecef(const LatLonTrig& t, double n, double h_m) {
+  return {(n + h_m) * t.cl * t.co, (n + h_m) * t.cl * t.so, (n * (1.0 - wgs84::kE2) + h_m) * t.sl};
 }
 
 /// Geodetic (deg, deg, m) -> Earth-centred Earth-fixed (m).
 inline Eigen::Vector3d geodetic_to_ecef(double lat_deg, double lon_deg, double h_m) {
   const double lat = deg2rad(lat_deg), lon = deg2rad(lon_deg);
-  const double sl = std::sin(lat), cl = std::cos(lat);
-  const double n = wgs84_prime_vertical_radius(sl);
-  return {(n + h_m) * cl * std::cos(lon), (n + h_m) * cl * std::sin(lon),
-          (n * (1.0 - wgs84::kE2) + h_m) * sl};
+  const LatLonTrig t{std::sin(lat), std::cos(lat), std::sin(lon), std::cos(lon)};
+  return geodetic_to_ecef(t, wgs84_prime_vertical_radius(t.sl), h_m);
 }
 
 /// ECEF (m) -> geodetic. Bowring's parametric-latitude start, then fixed-point refinement of
@@ -86,11 +103,10 @@ class LocalTangentPlane {
     r_ << -so, co, 0.0,
           -sl * co, -sl * so, cl,
           cl * co, cl * so, sl;
-    const double w2 = 1.0 - wgs84::kE2 * sl * sl;
-    const double n0 = wgs84::kA / std::sqrt(w2), m0 = n0 * (1.0 - wgs84::kE2) / w2;
+    const CurvatureRadii r0 = wgs84_radii(sl);
     near_pole_ = !(cl >= 0.01);
-    lat_per_north_ = 1.0 / (m0 + h0_m);
-    lon_per_east_ = near_pole_ ? 0.0 : 1.0 / ((n0 + h0_m) * cl);
+    lat_per_north_ = 1.0 / (r0.meridian + h0_m);
+    lon_per_east_ = near_pole_ ? 0.0 : 1.0 / ((r0.prime_vertical + h0_m) * cl);
   }
 
   double lat0_deg() const { return lat0_; }
@@ -123,17 +139,14 @@ class LocalTangentPlane {
   /// about 60 km of a pole, where lon is ill-conditioned, and should a step not converge: that search.
   LatLon from_en(const Eigen::Vector2d& en) const {
     if (near_pole_) return from_en_along_up(en);
-    using namespace wgs84;
     double lat = deg2rad(lat0_) + en.y() * lat_per_north_, lon = deg2rad(lon0_) + en.x() * lon_per_east_;
     for (int i = 0; i < 6; ++i) {
-      const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
-      const double w2 = 1.0 - kE2 * sl * sl;
-      const double n = kA / std::sqrt(w2), m = n * (1.0 - kE2) / w2;
-      const Eigen::Vector3d d =
-          Eigen::Vector3d((n + h0_) * cl * co, (n + h0_) * cl * so, (n * (1.0 - kE2) + h0_) * sl) - origin_;
+      const LatLonTrig t{std::sin(lat), std::cos(lat), std::sin(lon), std::cos(lon)};
+      const CurvatureRadii r = wgs84_radii(t.sl);
+      const Eigen::Vector3d d = geodetic_to_ecef(t, r.prime_vertical, h0_) - origin_;
       const double re = en.x() - r_.row(0).dot(d), rn = en.y() - r_.row(1).dot(d);
-      const Eigen::Vector3d d_lat = (m + h0_) * Eigen::Vector3d(-sl * co, -sl * so, cl);
-      const Eigen::Vector3d d_lon = (n + h0_) * cl * Eigen::Vector3d(-so, co, 0.0);
+      const Eigen::Vector3d d_lat = (r.meridian + h0_) * Eigen::Vector3d(-t.sl * t.co, -t.sl * t.so, t.cl);
+      const Eigen::Vector3d d_lon = (r.prime_vertical + h0_) * t.cl * Eigen::Vector3d(-t.so, t.co, 0.0);
       const double a = r_.row(0).dot(d_lat), b = r_.row(0).dot(d_lon);  // d(east, north)/d(lat, lon)
       const double c = r_.row(1).dot(d_lat), e = r_.row(1).dot(d_lon);
       const double det = a * e - b * c;

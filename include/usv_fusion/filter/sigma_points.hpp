@@ -92,6 +92,27 @@ inline void sigma_residuals(const Eigen::Matrix<Scalar, D, S>& Y, const Eigen::M
   }
 }
 
+/// The first K rows of sigma_residuals(Y, m), transposed (a point per row, so that covariance sums
+/// run down contiguous columns); for a space that declares its angle, without forming the other rows.
+template <class Space, int K, int D, int S, typename Scalar>
+inline Eigen::Matrix<Scalar, S, K> sigma_residuals_head_t(const Eigen::Matrix<Scalar, D, S>& Y,
+                                                         const Eigen::Matrix<Scalar, D, 1>& m) {
+  static_assert(K >= 1 && K <= D, "sigma_residuals_head_t: K rows of D");
+  Eigen::Matrix<Scalar, S, K> Rt;
+  if constexpr (detail::angle_index<Space, D>::value >= 0) {  // sigma_residuals' arithmetic, K rows of it
+    constexpr int a = detail::angle_index<Space, D>::value;
+    Rt = (Y.template topRows<K>().colwise() - m.template head<K>()).transpose();
+    if constexpr (a < K) {
+      for (int i = 0; i < S; ++i) Rt(i, a) = wrap_pi(Rt(i, a));
+    }
+  } else {
+    Eigen::Matrix<Scalar, D, S> R;
+    sigma_residuals<Space>(Y, m, R);
+    Rt = R.template topRows<K>().transpose();
+  }
+  return Rt;
+}
+
 /// Weighted mean of sigma points (eqs. 10, 19) on the Space's manifold: the weighted mean
 /// of the residuals about the centre point Y0, added back to Y0. For Euclidean components
 /// this is sum_i Wm_i Y_i (the weights sum to 1); for an angle it cannot flip by pi the

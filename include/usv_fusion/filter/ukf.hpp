@@ -133,18 +133,7 @@ template <class Model> class Ukf {
   template <int K> Eigen::Matrix<Scalar, K, K> covariance_block() const {
     static_assert(K >= 1 && K <= kHead, "covariance_block: K must be within the head states");
     if (pending_ == 0) return P_.template topLeftCorner<K, K>();
-    Eigen::Matrix<Scalar, kSet, K> Rt;
-    if constexpr (detail::angle_index<Model, kN>::value >= 0) {  // sigma_residuals' arithmetic, K rows of it
-      constexpr int a = detail::angle_index<Model, kN>::value;
-      Rt = (Y_.template topRows<K>().colwise() - x_.template head<K>()).transpose();
-      if constexpr (a < K) {
-        for (int i = 0; i < kSet; ++i) Rt(i, a) = wrap_pi(Rt(i, a));
-      }
-    } else {
-      SetMatrix Rf;
-      sigma_residuals<Model>(Y_, x_, Rf);
-      Rt = Rf.template topRows<K>().transpose();
-    }
+    const Eigen::Matrix<Scalar, kSet, K> Rt = sigma_residuals_head_t<Model, K>(Y_, x_);
     return head_block<K>(Rt, wh_.wc.asDiagonal() * Rt);
   }
   /// Predicts since the last factorisation of P (0 .. covariance_interval - 1).
@@ -278,9 +267,7 @@ template <class Model> class Ukf {
   /// fixed-size product (R diag(wc)) R', r_i = the head of Y_i (-) x_; with a linear tail, the tail
   /// exact and the head-tail block by the statistical linearisation A = D L_hh^-1 (see the file comment).
   void form_covariance(StateCov& P) const {
-    SetMatrix Rf;
-    sigma_residuals<Model>(Y_, x_, Rf);
-    const Eigen::Matrix<Scalar, kSet, kHead> Rt = Rf.template topRows<kHead>().transpose();
+    const Eigen::Matrix<Scalar, kSet, kHead> Rt = sigma_residuals_head_t<Model, kHead>(Y_, x_);
     const Eigen::Matrix<Scalar, kSet, kHead> Rwt = wh_.wc.asDiagonal() * Rt;
     P.template topLeftCorner<kHead, kHead>() = head_block<kHead>(Rt, Rwt);
     if constexpr (kTail > 0) {
