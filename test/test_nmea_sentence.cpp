@@ -159,6 +159,66 @@ TEST(Fields, Decimal) {
   }
 }
 
+// The rule parse_decimal implements, written out: [+-] then digits with at most one '.', at least one
+// digit; the value correctly rounded (std::from_chars of the unsigned part).
+static bool decimal_by_the_rule(const std::string& s, double& out) {
+  std::size_t i = 0;
+  const bool neg = !s.empty() && s[0] == '-';
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) i = 1;
+  int digits = 0, dots = 0;
+  for (std::size_t k = i; k < s.size(); ++k) {
+    if (s[k] == '.') ++dots;
+    else if (s[k] >= '0' && s[k] <= '9') ++digits;
+    else return false;
+  }
+  if (dots > 1 || digits == 0) return false;
+  double v = 0.0;
+  const auto r = std::from_chars(s.data() + i, s.data() + s.size(), v, std::chars_format::fixed);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return false;
+  out = neg ? -v : v;
+  return true;
+}
+
+// parse_decimal gives the rule's verdict and its double bit for bit (signed zeros too): every string
+// of up to 6 characters over digits, '.', signs and the two bytes beside the digits ('/' and ':'),
+// and random ones of 7 to 10.
+TEST(Fields, DecimalIsTheRule) {
+  const std::string alphabet = "0159.+-/:";
+  auto check = [](const std::string& s) {
+    double got = 12345.0, want = 12345.0;
+    const bool ok = parse_decimal(s, got), ref = decimal_by_the_rule(s, want);
+    ASSERT_EQ(ok, ref) << '"' << s << '"';
+    if (ok) {
+      ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << '"' << s << "\" " << got << " vs " << want;
+    }
+  };
+  std::size_t n_checked = 0, n_valid = 0;
+  for (std::size_t len = 1; len <= 6; ++len) {
+    std::vector<std::size_t> idx(len, 0);
+    for (;;) {
+      std::string s(len, ' ');
+      for (std::size_t k = 0; k < len; ++k) s[k] = alphabet[idx[k]];
+      check(s);
+      double v = 0.0;
+      n_valid += decimal_by_the_rule(s, v) ? 1 : 0;
+      ++n_checked;
+      std::size_t k = 0;
+      while (k < len && ++idx[k] == alphabet.size()) idx[k++] = 0;
+      if (k == len) break;
+    }
+  }
+  std::mt19937 rng(5);
+  const std::string digits_mostly = "01234567890123456789..+-x";
+  for (int i = 0; i < 200000; ++i) {
+    std::string s(7 + rng() % 4, ' ');
+    for (char& c : s) c = digits_mostly[rng() % digits_mostly.size()];
+    check(s);
+    ++n_checked;
+  }
+  EXPECT_GT(n_valid, 10000u);  // the valid shapes are well represented, not only rejections
+  EXPECT_EQ(n_checked, 9u + 81 + 729 + 6561 + 59049 + 531441 + 200000);
+}
+
 TEST(Fields, LatLonUtcEastPositive) {
   std::optional<double> v;
   EXPECT_EQ(opt_lat_lon("4134.49821229", "N", true, v), Error::none);

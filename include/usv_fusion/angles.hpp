@@ -21,7 +21,8 @@ template <typename T> inline T wrap_pi(T a) {
 
 /// Wrap an angle in degrees to [0, 360).
 template <typename T> inline T wrap_360(T d) {
-  T w = std::fmod(d, T(360));
+  // |d| < 360: fmod would return d itself (it is exact), so skip it (the output's every heading)
+  T w = (d > T(-360) && d < T(360)) ? d : std::fmod(d, T(360));
   if (w < T(0)) w += T(360);
   if (w >= T(360)) w -= T(360);  // fmod of a tiny negative can round to 360
   return w;

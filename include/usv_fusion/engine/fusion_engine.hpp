@@ -147,35 +147,39 @@ template <class Filter> class BasicFusionEngine {
     if (!(s.accel_mps2.norm() <= cfg_.imu.max_accel_mps2) || !(s.gyro_rps.norm() <= cfg_.imu.max_rate_rps))
       return SampleOutcome::imu_rejected;
     const LevelledImu l = leveller_(s);
-    if (!(std::hypot(l.ax, l.ay) <= cfg_.plausibility.max_accel_mps2) ||
+    const double max_a = cfg_.plausibility.max_accel_mps2;  // |a| <= max_a, without hypot's cost
+    if (!(l.ax * l.ax + l.ay * l.ay <= max_a * max_a) ||
         !(std::abs(l.yaw_rate) <= deg2rad(cfg_.plausibility.max_turn_rate_dps)))
       return SampleOutcome::imu_implausible;
     const Input u{l.ax, l.ay, l.yaw_rate};
     const Input interval = propagator_.interval_input(s.t, u);
     if (auto drop = advance(s.t, std::nullopt, &interval)) return *drop;  // (settled: an IMU sample)
     propagator_.hold(s.t, u);
-    if (initialised_ && !batch_.pending()) record_imu(interval);  // predicted now, not batched
+    if (initialised_ && !batch_.pending()) record_imu(interval, Kind::imu);  // predicted now, not batched
     return SampleOutcome::imu_used;
   }
 
-  /// The filter moved to time() with the IMU input `interval`: the history's event and snapshot.
-  void record_imu(const Input& interval) {
+  /// The filter moved to time() with the IMU input `interval` (kind: imu, or imu_batch when predicted
+  /// in one step by flush()): the history's event and snapshot.
+  void record_imu(const Input& interval, Kind kind) {
     typename Past::Event e;
     e.t = time();
+    e.kind = kind;
     e.interval = interval;
     e.held = propagator_.held();
     history_.record(e);
     history_.snapshot(time(), filter_, propagator_);
   }
 
-  /// The pending IMU batch predicted: the filter at time(). False on a filter fault.
+  /// The pending IMU batch predicted, in one step (Propagator::predict_batch): the filter at time().
+  /// False on a filter fault.
   bool flush() {
     if (!batch_.pending()) return true;
     const Input u = batch_.input();
     const double t0 = batch_.start();
     batch_.clear();
-    if (!propagator_.predict(filter_, t0, time(), u)) return false;
-    record_imu(u);
+    if (!propagator_.predict_batch(filter_, t0, time(), u)) return false;
+    record_imu(u, Kind::imu_batch);
     return true;
   }
 

@@ -32,13 +32,13 @@ template <class Filter, class Model> class History {
   using Input = typename Model::Input;
   using Prop = Propagator<Model>;
   enum class Kind : std::uint8_t {
-    imu, position, rtk_position, velocity, heading,
+    imu, imu_batch, position, rtk_position, velocity, heading,
     position_reset, rtk_position_reset, velocity_reset, heading_reset
   };
   struct Event {
     double t = 0.0;
     Kind kind = Kind::imu;
-    Input interval{}, held{};                                // imu: the interval's input, the new held one
+    Input interval{}, held{};                                // imu, imu_batch: the interval's input, the new held one
     Eigen::Vector2d z = Eigen::Vector2d::Zero();             // measurement (heading: z[0])
     Eigen::Matrix2d R = Eigen::Matrix2d::Zero();             // its covariance (heading: R(0, 0))
   };
@@ -125,8 +125,9 @@ template <class Filter, class Model> class History {
       if (!replay(f, p, t, event(i), i)) return LateResult::fault;
     // To t_late inside the next IMU event's interval: with that interval's input (an IMU batch's
     // mean), so that the two parts of the split interval sum to what the live filter predicted.
-    const bool split_imu = i < n_events_ && event(i).kind == Kind::imu;
-    if (!(split_imu ? p.predict(f, t, t_late, event(i).interval) : p.predict(f, t, t_late))) return LateResult::fault;
+    // (A batch's part in one step, as the batch was.)
+    const bool split_imu = i < n_events_ && is_imu(event(i).kind);
+    if (!(split_imu ? predict_interval(f, p, t, t_late, event(i)) : p.predict(f, t, t_late))) return LateResult::fault;
     t = t_late;
     Event late;
     bool record_late = false;
@@ -165,18 +166,25 @@ template <class Filter, class Model> class History {
   bool replay(Filter& f, Prop& p, double& t, const Event& e, std::size_t i) {
     if (!apply_event(f, p, t, e)) return false;
     // (no trimming here: the replay walks the event indices)
-    if (e.kind == Kind::imu) take_snapshot(e.t, f, p, base_ + i + 1);
+    if (is_imu(e.kind)) take_snapshot(e.t, f, p, base_ + i + 1);
     return true;
+  }
+
+  static bool is_imu(Kind k) { return k == Kind::imu || k == Kind::imu_batch; }
+  /// (f, p) from t0 to t1 within IMU event e's interval, with its input, as the live engine predicted it.
+  static bool predict_interval(Filter& f, const Prop& p, double t0, double t1, const Event& e) {
+    return e.kind == Kind::imu_batch ? p.predict_batch(f, t0, t1, e.interval) : p.predict(f, t0, t1, e.interval);
   }
 
   /// Event e applied to (f, p), which are at time t.
   static bool apply_event(Filter& f, Prop& p, double& t, const Event& e) {
     if (e.t > t) {
-      if (!(e.kind == Kind::imu ? p.predict(f, t, e.t, e.interval) : p.predict(f, t, e.t))) return false;
+      if (!(is_imu(e.kind) ? predict_interval(f, p, t, e.t, e) : p.predict(f, t, e.t))) return false;
       t = e.t;
     }
     switch (e.kind) {
       case Kind::imu:
+      case Kind::imu_batch:
         p.hold(e.t, e.held);
         return true;
       // Position and RtkPosition are one type for a model without a GPS error state: the same code there.

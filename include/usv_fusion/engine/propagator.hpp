@@ -6,6 +6,7 @@
 //     velocity) and its larger noise, in one step (that model is linear, so one step is exact).
 //   - The interval that ends at a new IMU reading uses the mean of the held and the new one.
 //   - predict_bounded() is the output path (state_at): at most two steps whatever the horizon.
+//   - predict_batch(): an IMU batch (engine/imu_batch.hpp) in one step, the step its input was made for.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -81,6 +82,13 @@ template <class Model> class Propagator {
         f.predict(t_held - t0, with_decay(u, t_held - t0), Model::process_noise(t_held - t0, with_imu_)) != FilterStatus::ok)
       return false;
     return predict_without_imu(f, t1 - t_held);
+  }
+
+  /// An IMU batch [t0, t1] with its input u, in one step: u reproduces the batch's heading and velocity
+  /// increments in exactly one step of the model's midpoint discretisation, and sub-steps of
+  /// max_predict_step_s would not (the velocity's by about phi^2 / 32 relative, phi the batch's turn).
+  template <class Filter> bool predict_batch(Filter& f, double t0, double t1, const Input& u) const {
+    return predict_bounded(f, t0, t1, u);
   }
 
   /// The end of the span [t0, t1]'s part that the held reading may drive.

@@ -123,10 +123,16 @@ inline Eigen::Matrix<Scalar, D, 1> sigma_mean(const Eigen::Matrix<Scalar, D, S>&
   using Vec = Eigen::Matrix<Scalar, D, 1>;
   const Vec y0 = Y.col(0);
   Vec acc = Vec::Zero();
-  if constexpr (detail::angle_index<Space, D>::value >= 0) {  // all residuals at once, then the angle's wrapped
-    Eigen::Matrix<Scalar, D, S> R;
-    sigma_residuals<Space>(Y, y0, R);
-    for (int i = 1; i < S; ++i) acc += wm[i] * R.col(i);
+  if constexpr (detail::angle_index<Space, D>::value >= 0) {
+    // sigma_residuals' arithmetic without storing them: the plain residuals summed as vectors, the
+    // angle's wrapped residuals summed apart (in the same order) and put in their place.
+    constexpr int a = detail::angle_index<Space, D>::value;
+    Scalar acc_a = 0;
+    for (int i = 1; i < S; ++i) {
+      acc.noalias() += wm[i] * (Y.col(i) - y0);
+      acc_a += wm[i] * wrap_pi(Y(a, i) - y0[a]);
+    }
+    acc[a] = acc_a;
   } else {
     for (int i = 1; i < S; ++i) acc += wm[i] * Space::residual(Vec(Y.col(i)), y0);
   }

@@ -64,13 +64,19 @@ template <typename Scalar_> struct UsvBiasModel {
   static StateCov process_noise(Scalar dt, Scalar accel_psd, Scalar yaw_rate_psd, Scalar accel_bias_psd,
                                 Scalar yaw_rate_bias_psd) {
     StateCov Q = StateCov::Zero();
-    Q.template topLeftCorner<5, 5>() = Base::process_noise(dt, accel_psd, yaw_rate_psd);
-    Q(BAX, BAX) = Q(BAY, BAY) = accel_bias_psd * dt;
-    Q(BW, BW) = yaw_rate_bias_psd * dt;
+    set_process_noise(Q, dt, NoiseDensities<Scalar>{accel_psd, yaw_rate_psd, accel_bias_psd, yaw_rate_bias_psd});
     return Q;
   }
   static StateCov process_noise(Scalar dt, const NoiseDensities<Scalar>& q) {
-    return process_noise(dt, q.accel_psd, q.yaw_rate_psd, q.accel_bias_psd, q.yaw_rate_bias_psd);
+    StateCov Q = StateCov::Zero();
+    set_process_noise(Q, dt, q);
+    return Q;
+  }
+  /// process_noise()'s non-zero entries written into a zeroed Q whose top-left 8 x 8 is this layout.
+  template <class Mat> static void set_process_noise(Mat& Q, Scalar dt, const NoiseDensities<Scalar>& q) {
+    Base::set_process_noise(Q, dt, q.accel_psd, q.yaw_rate_psd);
+    Q(BAX, BAX) = Q(BAY, BAY) = q.accel_bias_psd * dt;
+    Q(BW, BW) = q.yaw_rate_bias_psd * dt;
   }
 
   /// No IMU: no motion input, and the bias states do not act on the kinematics.

@@ -59,7 +59,7 @@ template <typename Scalar_> struct UsvGpsErrorModel {
 
   static StateCov process_noise(Scalar dt, const NoiseDensities<Scalar>& q) {
     StateCov Q = StateCov::Zero();
-    Q.template topLeftCorner<8, 8>() = Kinematic::process_noise(dt, q);
+    Kinematic::set_process_noise(Q, dt, q);
     const Scalar phi = std::exp(-dt / q.gps_error_tau_s);
     Q(GE, GE) = Q(GN, GN) = q.gps_error_std_m * q.gps_error_std_m * (Scalar(1) - phi * phi);
     return Q;

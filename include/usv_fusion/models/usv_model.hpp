@@ -168,6 +168,12 @@ template <typename Scalar_> struct UsvModel {
   /// and white yaw-rate noise (PSD yaw_rate_psd [rad^2/s]).
   static StateCov process_noise(Scalar dt, Scalar accel_psd, Scalar yaw_rate_psd) {
     StateCov Q = StateCov::Zero();
+    set_process_noise(Q, dt, accel_psd, yaw_rate_psd);
+    return Q;
+  }
+  /// process_noise()'s non-zero entries written into a zeroed Q of any model that starts with this
+  /// layout (UsvBiasModel, UsvGpsErrorModel): no block temporaries, once per predict.
+  template <class Mat> static void set_process_noise(Mat& Q, Scalar dt, Scalar accel_psd, Scalar yaw_rate_psd) {
     const Scalar qpp = accel_psd * dt * dt * dt / Scalar(3);
     const Scalar qpv = accel_psd * dt * dt / Scalar(2);
     const Scalar qvv = accel_psd * dt;
@@ -176,7 +182,6 @@ template <typename Scalar_> struct UsvModel {
     Q(PY, VY) = Q(VY, PY) = qpv;
     Q(VX, VX) = Q(VY, VY) = qvv;
     Q(THETA, THETA) = yaw_rate_psd * dt;
-    return Q;
   }
   static StateCov process_noise(Scalar dt, const NoiseDensities<Scalar>& q) {
     return process_noise(dt, q.accel_psd, q.yaw_rate_psd);

@@ -36,19 +36,19 @@ class NavCsvWriter {
   bool write(const NavState& s) {
     const auto& b = kCsvBounds;
     Row r;
-    r.fixed(s.t, 3, b.max_abs_t_s);
-    r.fixed(s.lat_deg, 9, 90.0);
-    r.fixed(s.lon_deg, 9, 180.0);
-    r.fixed(s.east_m, 3, b.max_abs_en_m);
-    r.fixed(s.north_m, 3, b.max_abs_en_m);
-    r.fixed(s.ve_mps, 4, b.max_abs_v_mps);
-    r.fixed(s.vn_mps, 4, b.max_abs_v_mps);
-    r.fixed_in(s.heading_deg, 3, 0.0, 360.0);
-    r.fixed_in(s.std_east_m, 3, 0.0, b.max_std);
-    r.fixed_in(s.std_north_m, 3, 0.0, b.max_std);
-    r.fixed_in(s.std_heading_deg, 3, 0.0, b.max_std);
-    r.fixed_in(s.std_ve_mps, 4, 0.0, b.max_std);
-    r.fixed_in(s.std_vn_mps, 4, 0.0, b.max_std);
+    r.fixed<3>(s.t, b.max_abs_t_s);
+    r.fixed<9>(s.lat_deg, 90.0);
+    r.fixed<9>(s.lon_deg, 180.0);
+    r.fixed<3>(s.east_m, b.max_abs_en_m);
+    r.fixed<3>(s.north_m, b.max_abs_en_m);
+    r.fixed<4>(s.ve_mps, b.max_abs_v_mps);
+    r.fixed<4>(s.vn_mps, b.max_abs_v_mps);
+    r.fixed_in<3>(s.heading_deg, 0.0, 360.0);
+    r.fixed_in<3>(s.std_east_m, 0.0, b.max_std);
+    r.fixed_in<3>(s.std_north_m, 0.0, b.max_std);
+    r.fixed_in<3>(s.std_heading_deg, 0.0, b.max_std);
+    r.fixed_in<4>(s.std_ve_mps, 0.0, b.max_std);
+    r.fixed_in<4>(s.std_vn_mps, 0.0, b.max_std);
     r.flags(s.flags);
     if (!r.ok) {
       ++refused_;
@@ -69,27 +69,31 @@ class NavCsvWriter {
     std::array<char, 320> buf;
     std::size_t n = 0;
     bool ok = true;
-    void fixed(double v, int precision, double max_abs) { fixed_in(v, precision, -max_abs, max_abs); }
-    void fixed_in(double v, int precision, double lo, double hi) {
+    /// The precision is a template argument, so that the divisions by 10^precision below are by constants.
+    template <int P> void fixed(double v, double max_abs) { fixed_in<P>(v, -max_abs, max_abs); }
+    template <int P> void fixed_in(double v, double lo, double hi) {
       if (!ok || !(v >= lo && v <= hi)) {
         ok = false;
         return;
       }
-      if (fixed_fast(v, precision)) return;
-      const auto r = std::to_chars(buf.data() + n, buf.data() + buf.size(), v, std::chars_format::fixed, precision);
+      if (fixed_fast<P>(v)) return;
+      const auto r = std::to_chars(buf.data() + n, buf.data() + buf.size(), v, std::chars_format::fixed, P);
       end_field(r);
     }
     /// The bytes std::to_chars(fixed, precision) writes, by integer arithmetic: |v| 10^p rounded
     /// where that rounding cannot differ from the exact value's (away from a half by more than the
     /// product's rounding error), else false (the caller takes to_chars). test_perf_equivalence_csv.cpp.
-    bool fixed_fast(double v, int precision) {
+    template <int P> bool fixed_fast(double v) {
+      static_assert(P >= 1 && P <= 9, "fixed_fast: 1 to 9 decimals");
       static constexpr double kScale[] = {1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
       static constexpr std::uint32_t kScaleInt[] = {1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u,
                                                     10000000u, 100000000u, 1000000000u};
-      if (precision < 1 || precision > 9 || buf.size() - n < 48) return false;
+      constexpr int precision = P;
+      if (buf.size() - n < 48) return false;
       const double x = std::abs(v) * kScale[precision];
       if (!(x < 1e15)) return false;
-      const double whole = std::floor(x), frac = x - whole;  // both exact
+      // floor(x) as a truncation (0 <= x < 2^63: exact, without a libm call on baseline x86-64)
+      const double whole = static_cast<double>(static_cast<std::uint64_t>(x)), frac = x - whole;  // both exact
       if (!(std::abs(frac - 0.5) > x * 4e-16 + 1e-300)) return false;  // too close to a tie to be sure
       const std::uint64_t q = static_cast<std::uint64_t>(whole) + (frac > 0.5 ? 1u : 0u);
       const std::uint64_t ip = q / kScaleInt[precision];
