@@ -4,7 +4,8 @@
 // models, to ~1e-12 relative; the fixed-size Cholesky's verdicts (ok / not PD / non-finite) against
 // the old check for NaN/inf anywhere; the pair-wise sigma propagation against f per point (headings
 // at +-pi, no IMU); and the covariance interval N > 1: reading P changes nothing, a linear model gives
-// the N single predicts exactly, a fault returns to the last factorisation.
+// the N single predicts exactly, a fault returns to the last factorisation, and an update carried
+// between factorisations is the update of the formed covariance.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -339,6 +340,62 @@ TYPED_TEST(PerfEquivalence, PredictAndUpdateChainsEqualTheOldFilter) {
     std::printf("  seed %u: worst relative difference, state %.2e, covariance %.2e\n", seed, worst_x, worst_p);
     EXPECT_GT(now.covariance()(0, 0), 0.0);
   }
+}
+
+// A head-only linear update between factorisations (compass, GPS velocity) is carried: the filter's
+// state and covariance() after it are those of the update of the formed prior (eqs. 20-24 by hand),
+// also when an earlier carried update has spread the points into the tail; the predicts stay pending.
+TYPED_TEST(PerfEquivalence, CarriedUpdateIsTheUpdateOfTheFormedCovariance) {
+  using M = TypeParam;
+  UkfParams<double> p;
+  p.covariance_interval = 7;
+  Ukf<M> f(p);
+  ASSERT_EQ(f.reset(start_state<M>(), start_cov<M>()), FilterStatus::ok);
+  int carried = 0, after_carried = 0;
+  double worst_x = 0, worst_p = 0;
+  auto by_hand = [&](auto meas, const auto& z, const auto& R) {
+    using Meas = decltype(meas);
+    const typename M::State x = f.state();
+    const typename M::StateCov P = f.covariance();
+    const auto H = Meas::H();
+    const Eigen::Matrix<double, M::kStateDim, Meas::kDim> C = P * H.transpose();
+    const typename Meas::Cov S = H * C + R;
+    const Eigen::Matrix<double, M::kStateDim, Meas::kDim> K = S.llt().solve(C.transpose()).transpose();
+    const typename M::State xp = M::add(x, K * Meas::residual(z, Meas::h(x)));
+    const typename M::StateCov Pp = P - K * S * K.transpose();
+    const int pending = f.pending_predicts();
+    ASSERT_GT(pending, 0);
+    ASSERT_EQ(f.template update<Meas>(z, R).status, FilterStatus::ok);
+    ASSERT_EQ(f.pending_predicts(), pending);  // carried: nothing factored
+    worst_x = std::max(worst_x, rel_diff(f.state(), xp));
+    worst_p = std::max(worst_p, rel_diff(f.covariance(), Pp));
+    ++carried;
+  };
+  bool last_carried = false;
+  for (const Step& s : chain(7, 1400)) {
+    ASSERT_EQ(f.predict(s.dt, s.u, M::process_noise(s.dt, noise())), FilterStatus::ok);
+    if ((s.update == 1 || s.update == 3) && f.pending_predicts() > 0) {
+      after_carried += last_carried ? 1 : 0;
+      if (s.update == 1) {
+        using Meas = CompassYaw<double, M>;
+        by_hand(Meas{}, typename Meas::Vector(wrap_pi(f.state()[M::THETA] + 0.02 * s.noise_z)), typename Meas::Cov(4e-4));
+      } else {
+        using Meas = GpsVelocityEnu<double, M>;
+        by_hand(Meas{}, typename Meas::Vector(f.state().template segment<2>(2) + Eigen::Vector2d(0.1 * s.noise_z, 0.05)),
+                typename Meas::Cov(Meas::Cov::Identity() * 0.01));
+      }
+      last_carried = true;
+    } else {
+      apply_update<M>(f, s);
+      if (s.update != 0 || f.pending_predicts() == 0) last_carried = false;
+    }
+  }
+  EXPECT_LT(worst_x, 1e-12);
+  EXPECT_LT(worst_p, 1e-12);
+  EXPECT_GT(carried, 150);
+  EXPECT_GT(after_carried, 20);  // carried updates on points that an earlier one had spread
+  std::printf("  %d carried updates (%d after another): worst relative difference, state %.2e, covariance %.2e\n",
+              carried, after_carried, worst_x, worst_p);
 }
 
 // usv_sigma_pairs (one sin/cos per pair) is f per point, also across the +-pi cut and without IMU.

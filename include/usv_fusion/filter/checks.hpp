@@ -70,4 +70,23 @@ template <class Meas, class = void> struct is_linear_measurement : std::false_ty
 template <class Meas>
 struct is_linear_measurement<Meas, std::enable_if_t<Meas::kLinear>> : std::true_type {};
 
+/// A linear Meas whose H() picks the states Meas::kIndex (each row one 1, at kIndex[row]): checked
+/// once per type against H() itself (a model may declare kIndex and add columns, e.g. GPS error states).
+template <class Meas, class = void> struct has_state_index : std::false_type {};
+template <class Meas>
+struct has_state_index<Meas, std::void_t<decltype(Meas::kIndex[0])>> : std::true_type {};
+template <class Meas> bool selects_states() {
+  if constexpr (has_state_index<Meas>::value) {
+    static const bool picks = [] {
+      auto S = Meas::H();
+      S.setZero();
+      for (int i = 0; i < Meas::kDim; ++i) S(i, Meas::kIndex[i]) = 1;
+      return S == Meas::H();
+    }();
+    return picks;
+  } else {
+    return false;
+  }
+}
+
 }  // namespace usv_fusion::detail

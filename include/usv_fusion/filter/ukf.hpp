@@ -18,9 +18,13 @@
 // Covariance interval (UkfParams::covariance_interval N, default 1 = the paper's UKF): the sigma
 // points drawn at a factorisation of P are carried through up to N predicts (the state is their
 // weighted mean after every predict); P is formed from them (plus the carried process noise) and
-// factored at the N-th predict, before an update, and on covariance(). A fault then returns the
-// filter to the state of the last factorisation. N > 1 skips the resampling between, the cost
-// that dominates a high-rate IMU (docs: bench_fuse_log, test_perf_equivalence.cpp).
+// factored at the N-th predict, before an update of a tail state, and on covariance(). A fault then
+// returns the filter to the state of the last factorisation. N > 1 skips the resampling between, the
+// cost that dominates a high-rate IMU (docs: bench_fuse_log, test_perf_equivalence.cpp).
+// A linear update of head states only (compass, GPS velocity) between is carried too: the mean and
+// covariance it gives are those of the update of the formed P (eqs. 22-24, exact for a linear h),
+// kept as the points' residuals through (I - K H) and the carried noise by the Joseph form
+// (I - K H) Q (I - K H)' + K R K' (update_carried). Its P is checked at the next factorisation.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
@@ -78,6 +82,7 @@ template <class Model> class Ukf {
     x0_.setZero();
     P_.setIdentity();
     L_.setIdentity();
+    W_.setZero();
     Y_.setZero();
     Qacc_.setZero();
     phi_acc_.setOnes();
@@ -96,6 +101,7 @@ template <class Model> class Ukf {
     x_ = o.x_;
     detail::copy_matrix(P_, o.P_);
     detail::copy_matrix(L_, o.L_);
+    W_ = o.W_;
     factor_ok_ = o.factor_ok_;
     pending_ = o.pending_;
     if (pending_ > 0) {
@@ -103,6 +109,7 @@ template <class Model> class Ukf {
       detail::copy_matrix(Qacc_, o.Qacc_);
       phi_acc_ = o.phi_acc_;
       x0_ = o.x0_;
+      tail_spread_ = o.tail_spread_;
     }
     return *this;
   }
@@ -113,8 +120,10 @@ template <class Model> class Ukf {
     x_ = x;
     P_ = P;
     pending_ = 0;
+    tail_spread_ = false;
     const FilterStatus st = detail::check_state(x_, P_, L_);
     factor_ok_ = st == FilterStatus::ok;
+    if (factor_ok_) solve_tail();
     return st;
   }
 
@@ -149,6 +158,7 @@ template <class Model> class Ukf {
     if (pending_ == 0) {  // eqs. 6-8: draw from the factorised P
       x0_ = x_;
       draw_sigma_points();
+      tail_spread_ = false;
       detail::copy_matrix(Qacc_, Q);
       if constexpr (kTail > 0) phi_acc_ = Model::tail_transition(u, dt);
     } else {  // carry the noise of the predicts since the factorisation through this step
@@ -164,8 +174,9 @@ template <class Model> class Ukf {
     return pending_ >= params_.covariance_interval ? settle() : FilterStatus::ok;  // eq. 11
   }
 
-  /// Measurement update (eqs. 15-24) with the exact linear fast path when Meas::kLinear,
-  /// otherwise sigma points regenerated from the current m-, P- (never stale ones).
+  /// Measurement update (eqs. 15-24) with the exact linear fast path when Meas::kLinear (carried
+  /// between factorisations when it measures head states only, see the file comment), otherwise
+  /// sigma points regenerated from the current m-, P- (never stale ones).
   /// nis > gate_nis: rejected, state unchanged. Any fault: state unchanged.
   template <class Meas>
   UpdateResult<Scalar, Meas::kDim> update(const typename Meas::Vector& z, const typename Meas::Cov& R,
@@ -216,6 +227,7 @@ template <class Model> class Ukf {
     UpdateResult<Scalar, M> res;
     if (!detail::update_inputs_finite(z, R, gate_nis)) return res;  // fault_non_finite
     if (!factor_ok_) return fail(res, FilterStatus::fault_not_pd);
+    if (pending_ > 0 && measures_head_only<Meas>()) return update_carried<Meas>(z, R, gate_nis, res);
     // With predicts pending, the prior P is formed but not factored: the posterior's factorisation
     // in commit() checks what is stored; the prior is factored only when nothing was committed.
     StateCov Pm;
@@ -234,6 +246,7 @@ template <class Model> class Ukf {
         return fail(res, abandon(st));  // the prior itself is not usable: back to the last factorisation
     }
     pending_ = 0;
+    tail_spread_ = false;
     return res;
   }
 
@@ -267,6 +280,9 @@ template <class Model> class Ukf {
   /// fixed-size product (R diag(wc)) R', r_i = the head of Y_i (-) x_; with a linear tail, the tail
   /// exact and the head-tail block by the statistical linearisation A = D L_hh^-1 (see the file comment).
   void form_covariance(StateCov& P) const {
+    if constexpr (kTail > 0) {
+      if (tail_spread_) return form_covariance_spread(P);
+    }
     const Eigen::Matrix<Scalar, kSet, kHead> Rt = sigma_residuals_head_t<Model, kHead>(Y_, x_);
     const Eigen::Matrix<Scalar, kSet, kHead> Rwt = wh_.wc.asDiagonal() * Rt;
     P.template topLeftCorner<kHead, kHead>() = head_block<kHead>(Rt, Rwt);
@@ -276,19 +292,99 @@ template <class Model> class Ukf {
       // difference wraps (and flips A's sign), their residuals from the mean do not.
       const Eigen::Matrix<Scalar, kHead, kHead> D =
           wh_.gamma * (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
-      // Head-tail block: A P_ht Phi' = D (L_hh^-1 P_ht) Phi', by forward substitution (small, fixed size).
-      Eigen::Matrix<Scalar, kHead, kTail> W = P_.template topRightCorner<kHead, kTail>();
-      for (int r = 0; r < kHead; ++r) {
-        for (int c = 0; c < r; ++c) W.row(r) -= L_(r, c) * W.row(c);
-        W.row(r) /= L_(r, r);
-      }
-      P.template topRightCorner<kHead, kTail>().noalias() = D.lazyProduct(W) * phi_acc_.asDiagonal();
+      // Head-tail block: A P_ht Phi' = D (L_hh^-1 P_ht) Phi'.
+      P.template topRightCorner<kHead, kTail>().noalias() = D.lazyProduct(W_) * phi_acc_.asDiagonal();
       P.template topRightCorner<kHead, kTail>() += Qacc_.template topRightCorner<kHead, kTail>();
       P.template bottomLeftCorner<kTail, kHead>() = P.template topRightCorner<kHead, kTail>().transpose();
       P.template bottomRightCorner<kTail, kTail>() =
           phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal() +
           Qacc_.template bottomRightCorner<kTail, kTail>();
     }
+  }
+
+  /// W_ = L_hh^-1 P_ht of the factorisation just stored, by forward substitution (small, fixed size).
+  void solve_tail() {
+    if constexpr (kTail > 0) {
+      W_ = P_.template topRightCorner<kHead, kTail>();
+      for (int r = 0; r < kHead; ++r) {
+        for (int c = 0; c < r; ++c) W_.row(r) -= L_(r, c) * W_.row(c);
+        W_.row(r) /= L_(r, r);
+      }
+    }
+  }
+
+  /// form_covariance after a carried update, whose points also spread in the tail (the part of the tail
+  /// that the update tied to the head): every row's sums over the points, the linear tail's terms
+  /// A P_ht Phi' on the tail's columns and rows (now on every row: A = D L_hh^-1 with D of all states),
+  /// Phi P_tt Phi', and the carried noise. Without tail spread it is form_covariance's formula.
+  void form_covariance_spread(StateCov& P) const {
+    const Eigen::Matrix<Scalar, kSet, kN> Rt = sigma_residuals_head_t<Model, kN>(Y_, x_);
+    const Eigen::Matrix<Scalar, kSet, kN> Rwt = wh_.wc.asDiagonal() * Rt;
+    P = head_block<kN>(Rt, Rwt);
+    const Eigen::Matrix<Scalar, kN, kHead> D =
+        wh_.gamma * (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
+    const Eigen::Matrix<Scalar, kN, kTail> X = D.lazyProduct(W_) * phi_acc_.asDiagonal();
+    P.template rightCols<kTail>() += X;
+    P.template bottomRows<kTail>() += X.transpose();
+    P.template bottomRightCorner<kTail, kTail>() +=
+        phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal();
+  }
+
+  /// H has no tail column: the update can be carried (update_carried).
+  template <class Meas> static bool measures_head_only() {
+    if constexpr (kTail == 0) {
+      return true;
+    } else {
+      static const bool head_only = Meas::H().template rightCols<kTail>().isZero(0);  // once per type
+      return head_only;
+    }
+  }
+
+  /// The linear update of the formed P (eqs. 20-24), carried (see the file comment): C = P H' from the
+  /// points (sum_i wc_i r_i (H r_i)'), the linear tail's rows Phi W' (H D)' and the noise Q H'; then the
+  /// points' residuals through (I - K H) about the new mean, and Q by the Joseph form. Gated and
+  /// faulted as correct(); the state is unchanged unless it returns ok.
+  template <class Meas>
+  UpdateResult<Scalar, Meas::kDim>& update_carried(const typename Meas::Vector& z, const typename Meas::Cov& R,
+                                                   Scalar gate_nis, UpdateResult<Scalar, Meas::kDim>& res) {
+    constexpr int M = Meas::kDim;
+    const Eigen::Matrix<Scalar, M, kN> H = Meas::H();
+    SetMatrix Rr;  // the points' residuals r_i = Y_i (-) x
+    sigma_residuals<Model>(Y_, x_, Rr);
+    Eigen::Matrix<Scalar, M, kSet> Rh;  // H r_i
+    Eigen::Matrix<Scalar, kN, M> G;     // Q H'
+    if (detail::selects_states<Meas>()) {  // H picks states: rows and columns, no products
+      for (int j = 0; j < M; ++j) {
+        Rh.row(j) = Rr.row(Meas::kIndex[j]);
+        G.col(j) = Qacc_.col(Meas::kIndex[j]);
+      }
+    } else {
+      Rh.noalias() = H.lazyProduct(Rr);
+      G.noalias() = Qacc_.lazyProduct(H.transpose());
+    }
+    const Eigen::Matrix<Scalar, M, kSet> Rwh = Rh * wh_.wc.asDiagonal();
+    Eigen::Matrix<Scalar, kN, M> C = Rr.lazyProduct(Rwh.transpose()) + G;  // eq. 21
+    if constexpr (kTail > 0) {
+      const Eigen::Matrix<Scalar, M, kHead> HD =
+          wh_.gamma * (Rwh.template middleCols<kHead>(1) - Rwh.template middleCols<kHead>(1 + kHead));
+      C.template bottomRows<kTail>() += phi_acc_.asDiagonal() * W_.transpose() * HD.transpose();
+    }
+    typename Meas::Cov S = H * C + R;  // eq. 20
+    Eigen::LLT<typename Meas::Cov> llt;
+    if (!detail::gate_innovation<Meas>(z, Meas::h(x_), S, gate_nis, res, llt)) return res;
+    const Eigen::Matrix<Scalar, kN, M> K = detail::solve_factored(llt, C.transpose()).transpose();  // eq. 22
+    const State m = Model::add(x_, K * res.innovation);                                       // eq. 23
+    if (!m.allFinite()) return fail(res, FilterStatus::fault_non_finite);  // (a NaN in K alone: the next predict's mean)
+    for (int i = 0; i < kSet; ++i) Y_.col(i) = Model::add(m, State(Rr.col(i) - K * Rh.col(i)));  // eq. 24: points
+    // and the noise: Q - K G' - G K' + K (H G + R) K', its lower triangle mirrored (symmetric as formed)
+    const Eigen::Matrix<Scalar, kN, M> KS = K * (H * G + R);
+    for (int c = 0; c < kN; ++c)
+      for (int r = c; r < kN; ++r)
+        Qacc_(c, r) = Qacc_(r, c) += KS.row(r).dot(K.row(c)) - K.row(r).dot(G.row(c)) - G.row(r).dot(K.row(c));
+    x_ = m;
+    if constexpr (kTail > 0) tail_spread_ = true;
+    res.status = FilterStatus::ok;
+    return res;
   }
 
   /// The top-left K x K of the head block, sum_i wc_i r_i r_i' + Q, from the carried points'
@@ -313,11 +409,13 @@ template <class Model> class Ukf {
     const FilterStatus st = commit(x_, P);
     if (st != FilterStatus::ok) return abandon(st);
     pending_ = 0;
+    tail_spread_ = false;
     return FilterStatus::ok;
   }
   FilterStatus abandon(FilterStatus st) {
     x_ = x0_;
     pending_ = 0;
+    tail_spread_ = false;
     return st;
   }
 
@@ -357,6 +455,7 @@ template <class Model> class Ukf {
     x_ = m;
     detail::copy_matrix(P_, P);
     detail::copy_matrix(L_, L);
+    solve_tail();
     return FilterStatus::ok;
   }
 
@@ -366,10 +465,14 @@ template <class Model> class Ukf {
   State x_;
   StateCov P_;
   StateCov L_;  // lower Cholesky factor of P_, valid when factor_ok_
+  // L_hh^-1 P_ht of P_ (its linear tail's part, filter/ukf.hpp's file comment), formed with each factor
+  Eigen::Matrix<Scalar, (kTail > 0 ? kHead : 1), (kTail > 0 ? kTail : 1)> W_;
   bool factor_ok_ = true;
   // Carried between factorisations (pending_ > 0): the propagated sigma points, the process noise,
-  // the tail's transition, and the state at the factorisation (restored on a fault).
+  // the tail's transition, the state at the factorisation (restored on a fault), and whether a carried
+  // update has spread the points in the tail (form_covariance_spread).
   int pending_ = 0;
+  bool tail_spread_ = false;
   SetMatrix Y_;
   StateCov Qacc_;
   TailVector phi_acc_;
