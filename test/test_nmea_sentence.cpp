@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -179,7 +180,7 @@ static bool decimal_by_the_rule(const std::string& s, double& out) {
   return true;
 }
 
-// parse_decimal gives the rule's verdict and its double bit for bit (signed zeros too): every string
+// parse_decimal gives the rule's verdict and its double (signed zeros too): every string
 // of up to 6 characters over digits, '.', signs and the two bytes beside the digits ('/' and ':'),
 // and random ones of 7 to 10.
 TEST(Fields, DecimalIsTheRule) {
@@ -188,8 +189,9 @@ TEST(Fields, DecimalIsTheRule) {
     double got = 12345.0, want = 12345.0;
     const bool ok = parse_decimal(s, got), ref = decimal_by_the_rule(s, want);
     ASSERT_EQ(ok, ref) << '"' << s << '"';
-    if (ok) {
-      ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << '"' << s << "\" " << got << " vs " << want;
+    if (ok) {  // the same double, and the same sign of a zero
+      ASSERT_EQ(got, want) << '"' << s << '"';
+      ASSERT_EQ(std::signbit(got), std::signbit(want)) << '"' << s << '"';
     }
   };
   std::size_t n_checked = 0, n_valid = 0;
