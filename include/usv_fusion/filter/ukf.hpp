@@ -318,16 +318,20 @@ template <class Model> class Ukf {
   /// A P_ht Phi' on the tail's columns and rows (now on every row: A = D L_hh^-1 with D of all states),
   /// Phi P_tt Phi', and the carried noise. Without tail spread it is form_covariance's formula.
   void form_covariance_spread(StateCov& P) const {
-    const Eigen::Matrix<Scalar, kSet, kN> Rt = sigma_residuals_head_t<Model, kN>(Y_, x_);
-    const Eigen::Matrix<Scalar, kSet, kN> Rwt = wh_.wc.asDiagonal() * Rt;
-    P = head_block<kN>(Rt, Rwt);
-    const Eigen::Matrix<Scalar, kN, kHead> D =
-        wh_.gamma * (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
-    const Eigen::Matrix<Scalar, kN, kTail> X = D.lazyProduct(W_) * phi_acc_.asDiagonal();
-    P.template rightCols<kTail>() += X;
-    P.template bottomRows<kTail>() += X.transpose();
-    P.template bottomRightCorner<kTail, kTail>() +=
-        phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal();
+    if constexpr (kTail > 0) {  // (a member every explicit instantiation compiles, also without a tail)
+      const Eigen::Matrix<Scalar, kSet, kN> Rt = sigma_residuals_head_t<Model, kN>(Y_, x_);
+      const Eigen::Matrix<Scalar, kSet, kN> Rwt = wh_.wc.asDiagonal() * Rt;
+      P = head_block<kN>(Rt, Rwt);
+      const Eigen::Matrix<Scalar, kN, kHead> D =
+          wh_.gamma * (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
+      const Eigen::Matrix<Scalar, kN, kTail> X = D.lazyProduct(W_) * phi_acc_.asDiagonal();
+      P.template rightCols<kTail>() += X;
+      P.template bottomRows<kTail>() += X.transpose();
+      P.template bottomRightCorner<kTail, kTail>() +=
+          phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal();
+    } else {
+      (void)P;
+    }
   }
 
   /// H has no tail column: the update can be carried (update_carried).
