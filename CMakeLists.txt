@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(usv_fusion VERSION 0.1.0 LANGUAGES CXX)
 
-# Header-only navigation sensor fusion library for small USVs (see README.md).
+# Navigation sensor fusion for small USVs (README.md; the layout: docs/design.md).
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -12,8 +12,8 @@ endif()
 option(USV_FUSION_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(USV_FUSION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(USV_FUSION_BUILD_EXAMPLES "Build the example programs" ON)
-# Robustness builds (issue 13), each in a build folder of its own; see scripts/sanitize.sh,
-# scripts/fuzz.sh, scripts/coverage.sh.
+# Robustness builds, each in a build folder of its own; see scripts/sanitize.sh, scripts/fuzz.sh,
+# scripts/coverage.sh.
 option(USV_FUSION_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(USV_FUSION_COVERAGE "Instrument everything for gcov line and branch coverage" OFF)
 option(USV_FUSION_BUILD_FUZZERS "Build the libFuzzer targets in test/fuzz/ (needs clang)" OFF)
@@ -48,7 +48,8 @@ if(USV_FUSION_NATIVE)
   endif()
 endif()
 
-# The library: headers only, depends on Eigen.
+# The core library: headers only, depends on Eigen (include/usv_fusion/). Header-only use
+# instantiates the filter and engine templates in the user's own program, for any model.
 add_library(usv_fusion INTERFACE)
 add_library(usv_fusion::usv_fusion ALIAS usv_fusion)
 target_include_directories(usv_fusion INTERFACE
@@ -56,15 +57,6 @@ target_include_directories(usv_fusion INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(usv_fusion INTERFACE cxx_std_17)
 target_link_libraries(usv_fusion INTERFACE Eigen3::Eigen)
-
-# The simulator and the evaluation (include/usv_fusion/sim/, eval/) allocate and use threads: a
-# target of their own, so that what links only usv_fusion::usv_fusion stays the no-heap core.
-find_package(Threads REQUIRED)
-add_library(usv_fusion_sim INTERFACE)
-add_library(usv_fusion::sim ALIAS usv_fusion_sim)
-target_link_libraries(usv_fusion_sim INTERFACE usv_fusion Threads::Threads)
-target_compile_definitions(usv_fusion_sim INTERFACE USV_FUSION_WITH_SIM=1)
-set_target_properties(usv_fusion_sim PROPERTIES EXPORT_NAME sim)
 
 # Warnings for the project's own programs (not exported).
 add_library(usv_fusion_warnings INTERFACE)
@@ -81,37 +73,22 @@ if(USV_FUSION_STRICT)
   endif()
 endif()
 
-# The instrumented builds (sanitizers, coverage: -O0/-O1) compile the UKFs and engines once, in
-# src/engine_instances.cpp, and link them, instead of compiling them again in every test and
-# example (include/usv_fusion/engine/instances.hpp): under ASan + UBSan that halved the build.
-# Not in release builds: there it halved the engine-heavy programs' compile time, but the whole
-# build's CPU time did not fall (1 749 s against 1 735 s: the filter tests, which instantiate the
-# UKF directly, dominate; BENCHMARKS.md), so release builds keep the header-only path users get.
-# Not for the libFuzzer build either, whose targets must instrument the engine themselves. Users of
-# the installed library never define USV_FUSION_EXTERN_INSTANCES.
-if((USV_FUSION_SANITIZE OR USV_FUSION_COVERAGE) AND NOT USV_FUSION_BUILD_FUZZERS)
-  set(_extern_default ON)
-else()
-  set(_extern_default OFF)
-endif()
-option(USV_FUSION_EXTERN_TEMPLATES "Compile the engines once and link them (instrumented builds)" ${_extern_default})
-if(USV_FUSION_EXTERN_TEMPLATES)
-  add_library(usv_fusion_instances STATIC src/engine_instances.cpp)
-  target_link_libraries(usv_fusion_instances PRIVATE usv_fusion usv_fusion_warnings)
-  target_compile_definitions(usv_fusion_instances PRIVATE USV_FUSION_EXTERN_INSTANCES=1)
-  # Every target defined from here on (examples, src, test, bench) declares and links them.
-  add_compile_definitions(USV_FUSION_EXTERN_INSTANCES=1)
-  link_libraries(usv_fusion_instances)
-endif()
+# usv_fusion::engine: the library's filters and engines compiled once (src/engine/), so that a
+# program that runs a FusionEngine compiles none of it (engine/instances.hpp).
+add_subdirectory(src/engine)
+
+# usv_fusion::sim: the simulator and the evaluation (src/sim/include/usv_fusion/{sim,eval}/), a
+# target and an include root of their own: they allocate and use threads, and what links only the
+# core stays the no-heap library.
+find_package(Threads REQUIRED)
+add_subdirectory(src/sim)
 
 find_package(yaml-cpp QUIET)
 
 if(USV_FUSION_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt)
-  add_subdirectory(src)
-endif()
+add_subdirectory(src/usv_fusiond)
 if(USV_FUSION_BUILD_TESTS)
   include(CTest)
   add_subdirectory(test)
@@ -129,17 +106,23 @@ if(USV_FUSION_BUILD_BENCHMARKS)
   endif()
 endif()
 
-# Install and export so that find_package(usv_fusion) works from an installed tree.
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS usv_fusion usv_fusion_sim EXPORT usv_fusionTargets)
-install(EXPORT usv_fusionTargets NAMESPACE usv_fusion::
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/usv_fusion/cmake)
+# Install and export so that find_package(usv_fusion) works from an installed tree. Components:
+# dev (the core headers, the compiled engine, the CMake package), sim (the simulator's headers),
+# programs (the daemon and the example programs).
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+# The compiled engine makes the package architecture-specific: its CMake files go beside the library.
+set(USV_FUSION_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/usv_fusion)
+install(TARGETS usv_fusion usv_fusion_engine EXPORT usv_fusionTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(EXPORT usv_fusionTargets NAMESPACE usv_fusion:: DESTINATION ${USV_FUSION_CMAKE_DIR} COMPONENT dev)
+install(TARGETS usv_fusion_sim EXPORT usv_fusionSimTargets COMPONENT sim)
+install(EXPORT usv_fusionSimTargets NAMESPACE usv_fusion:: DESTINATION ${USV_FUSION_CMAKE_DIR} COMPONENT sim)
 configure_package_config_file(cmake/usv_fusionConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/usv_fusionConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/usv_fusion/cmake)
+  INSTALL_DESTINATION ${USV_FUSION_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/usv_fusionConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/usv_fusionConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/usv_fusionConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/usv_fusion/cmake)
-install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/usv_fusion)
+        DESTINATION ${USV_FUSION_CMAKE_DIR} COMPONENT dev)
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/usv_fusion COMPONENT dev)

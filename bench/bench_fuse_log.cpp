@@ -16,10 +16,10 @@
 
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
-#include "usv_fusion/log.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/output/csv.hpp"
-#include "usv_fusion/replay.hpp"
+#include "usv_fusion/replay/replay.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
 

@@ -14,7 +14,7 @@
 #include <istream>
 #include <streambuf>
 
-#include <usv_fusion/log.hpp>
+#include <usv_fusion/replay/log.hpp>
 #include <usv_fusion/nmea/decoder.hpp>
 #include <usv_fusion/nmea/framer.hpp>
 

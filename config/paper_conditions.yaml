@@ -1,4 +1,4 @@
-# The paper's Section V sensors (engine/config_presets.hpp: paper_conditions()): white GPS noise of
+# The paper's Section V sensors (engine/config/presets.hpp: paper_conditions()): white GPS noise of
 # 2.5 m per axis at HDOP 1, fixes received at their epoch, a level IMU with a constant bias.
 # Every other key has its embedded default (config/usv_fusion.yaml).
 gps:

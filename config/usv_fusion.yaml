@@ -1,5 +1,5 @@
 # usv_fusion configuration: every key, with its default and allowed range
-# (include/usv_fusion/engine/config_schema.hpp). One file configures fuse_log, usv_fusiond and the
+# (include/usv_fusion/engine/config/schema.hpp). One file configures fuse_log, usv_fusiond and the
 # ROS node. Delete what you don't change; an unknown key or a value out of range is an error.
 
 datum:

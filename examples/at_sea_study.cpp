@@ -6,7 +6,7 @@
 //                [--write-log FILE [--log-seed S]]
 // Effects: docs/scenarios.md, "At sea". LIST is comma separated: names, all, every, none, -name.
 // Prints a table (rows: effect sets) and, for the first effect set, each seed's numbers and
-// PASS/FAIL per criterion. Exit status (io/exit_codes.hpp): 0 also when the criteria fail (it is a
+// PASS/FAIL per criterion. Exit status (program/exit_codes.hpp): 0 also when the criteria fail (it is a
 // study); 1 when the log or standard output cannot be written; 2 on a usage or configuration error.
 #include <CLI/CLI.hpp>
 
@@ -15,15 +15,15 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/engine/config_yaml.hpp"
+#include "usv_fusion/engine/config/yaml.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
-#include "usv_fusion/io/cli.hpp"
-#include "usv_fusion/io/exit_codes.hpp"
-#include "usv_fusion/io/output_file.hpp"
-#include "usv_fusion/io/standard_output.hpp"
-#include "usv_fusion/log.hpp"
+#include "usv_fusion/program/cli.hpp"
+#include "usv_fusion/program/exit_codes.hpp"
+#include "usv_fusion/program/output_file.hpp"
+#include "usv_fusion/program/standard_output.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/io/guarded_main.hpp"
+#include "usv_fusion/program/guarded_main.hpp"
 
 using namespace usv_fusion;
 
@@ -95,7 +95,7 @@ void print_criteria(const eval::AtSeaStudy& s, const eval::AtSeaCriteria& c) {
 
 void write_log(const std::string& path, const sim::Scenario& sc, const sim::AtSeaEffects& fx, std::uint64_t seed,
                const eval::AtSeaOptions& o) {
-  io::OutputFile out(path);  // whole or not at all; io::Error names the path and the reason
+  program::OutputFile out(path);  // whole or not at all; program::Error names the path and the reason
   std::ostream& f = out.stream();
   sim::SimConfig cfg = eval::at_sea_sim_config(seed, fx, o);
   LogWriter lw(f);
@@ -136,8 +136,8 @@ static int program_main(int argc, char** argv) {
   app.add_flag("--gst", gst, "the receiver also sends GST");
   app.add_option("--write-log", log_path, "write one seed's timestamped log (first scenario, first effect set) and exit");
   app.add_option("--log-seed", log_seed, "the seed of --write-log");
-  if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
-  io::prepare_signals_for_output();
+  if (const auto rc = program::parse_command_line(app, argc, argv)) return *rc;
+  program::prepare_signals_for_output();
 
   eval::AtSeaOptions opt;
   if (auto c = load_config_or_report(config_path, "at_sea_study", std::cerr)) {
@@ -183,15 +183,15 @@ static int program_main(int argc, char** argv) {
                   sc.description.c_str());
       print_table(results);
       print_criteria(results.front().second, eval::AtSeaCriteria{});
-      if (!io::flush_stdout("at_sea_study")) return io::kExitFailure;
+      if (!program::flush_stdout("at_sea_study")) return program::kExitFailure;
       std::fprintf(stderr, "at_sea_study: %s: %zu effect set(s) x %d seeds in %.1f s\n", sc.name.c_str(), rows.size(), seeds,
                    runtime);
     }
-  } catch (const std::exception& e) {  // io::Error names the file
+  } catch (const std::exception& e) {  // program::Error names the file
     std::cerr << "at_sea_study: " << e.what() << "\n";
-    return io::kExitFailure;
+    return program::kExitFailure;
   }
-  return io::close_stdout("at_sea_study") ? io::kExitOk : io::kExitFailure;
+  return program::close_stdout("at_sea_study") ? program::kExitOk : program::kExitFailure;
 }
 
-int main(int argc, char** argv) { return usv_fusion::io::guarded_main("at_sea_study", argc, argv, program_main); }
+int main(int argc, char** argv) { return usv_fusion::program::guarded_main("at_sea_study", argc, argv, program_main); }

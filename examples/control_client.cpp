@@ -27,7 +27,7 @@
 #include <iostream>
 #include <string>
 #include <vector>
-#include <usv_fusion/io/guarded_main.hpp>
+#include <usv_fusion/program/guarded_main.hpp>
 
 namespace {
 
@@ -236,4 +236,4 @@ static int program_main(int argc, char** argv) {
   return status;
 }
 
-int main(int argc, char** argv) { return usv_fusion::io::guarded_main("control_client", argc, argv, program_main); }
+int main(int argc, char** argv) { return usv_fusion::program::guarded_main("control_client", argc, argv, program_main); }

@@ -25,9 +25,9 @@
 #include <string_view>
 #include <system_error>
 
-#include <usv_fusion/log.hpp>
+#include <usv_fusion/replay/log.hpp>
 #include <usv_fusion/nmea/messages.hpp>
-#include <usv_fusion/io/guarded_main.hpp>
+#include <usv_fusion/program/guarded_main.hpp>
 
 using namespace usv_fusion;
 using namespace usv_fusion::nmea;
@@ -254,4 +254,4 @@ static int program_main(int argc, char** argv) {
   return kExitOk;
 }
 
-int main(int argc, char** argv) { return usv_fusion::io::guarded_main("nmea_dump", argc, argv, program_main); }
+int main(int argc, char** argv) { return usv_fusion::program::guarded_main("nmea_dump", argc, argv, program_main); }

@@ -2,25 +2,25 @@
 // (five 60 m GPS jumps, five 45 deg compass jumps, a 30 s GPS outage) on scenario 2, seed by seed,
 // and what GPS velocity updates are worth.
 //   outage_study [--seeds N] [--config YAML]
-// Without --config the product's engine runs on paper_conditions() (engine/config_presets.hpp):
+// Without --config the product's engine runs on paper_conditions() (engine/config/presets.hpp):
 // this reproduces the paper's conditions (white GPS noise, no latency), which the simulator's
 // defaults are.
-// Exit status (io/exit_codes.hpp): 0 done; 1 standard output cannot be written (the reason on
+// Exit status (program/exit_codes.hpp): 0 done; 1 standard output cannot be written (the reason on
 // standard error); 2 usage or configuration error.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 
-#include "usv_fusion/engine/config_presets.hpp"
+#include "usv_fusion/engine/config/presets.hpp"
 #include "usv_fusion/eval/scenario_run.hpp"
-#include "usv_fusion/io/cli.hpp"
-#include "usv_fusion/io/exit_codes.hpp"
-#include "usv_fusion/io/standard_output.hpp"
+#include "usv_fusion/program/cli.hpp"
+#include "usv_fusion/program/exit_codes.hpp"
+#include "usv_fusion/program/standard_output.hpp"
 #include "usv_fusion/sim/faults.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/engine/config_yaml.hpp"
-#include "usv_fusion/io/guarded_main.hpp"
+#include "usv_fusion/engine/config/yaml.hpp"
+#include "usv_fusion/program/guarded_main.hpp"
 
 using namespace usv_fusion;
 
@@ -44,13 +44,13 @@ static int program_main(int argc, char** argv) {
   std::string config_path;
   app.add_option("--seeds", seeds, "seeds")->check(CLI::Range(1, 10000));
   app.add_option("--config", config_path, "engine configuration (YAML) for the product's engine; default: paper_conditions()");
-  if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
+  if (const auto rc = program::parse_command_line(app, argc, argv)) return *rc;
 
   eval::RunOptions o;
   if (auto c = load_config_or_report(config_path, "outage_study", std::cerr)) {
     o.engine = config_path.empty() ? paper_conditions() : *c;  // the paper's sensors, as simulated
   } else {
-    return io::kExitUsage;
+    return program::kExitUsage;
   }
   const sim::Scenario sc = sim::scenario2();
   o.run_ekf = false;
@@ -76,11 +76,11 @@ static int program_main(int argc, char** argv) {
     worst_paper = std::max(worst_paper, b.during);
     std::printf("%4d | %8.2f %8.2f | %8.2f %8.2f | %.3f / %.3f (raw %.3f)\n", s, a.during, a.after, b.during, b.after,
                 r.ukf.pos.value(), nv.ukf.pos.value(), r.raw_pos.value());
-    if (!io::flush_stdout("outage_study")) return io::kExitFailure;  // each seed takes seconds: stop at once
+    if (!program::flush_stdout("outage_study")) return program::kExitFailure;  // each seed takes seconds: stop at once
   }
   std::printf("outage error above 10 m: 8-state UKF %d of %d seeds (worst %.2f m), paper 5-state UKF %d of %d (worst %.2f m)\n",
               product_over, seeds, worst_product, paper_over, seeds, worst_paper);
-  return io::close_stdout("outage_study") ? io::kExitOk : io::kExitFailure;
+  return program::close_stdout("outage_study") ? program::kExitOk : program::kExitFailure;
 }
 
-int main(int argc, char** argv) { return usv_fusion::io::guarded_main("outage_study", argc, argv, program_main); }
+int main(int argc, char** argv) { return usv_fusion::program::guarded_main("outage_study", argc, argv, program_main); }

@@ -33,10 +33,10 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/log.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
-#include "usv_fusion/io/guarded_main.hpp"
+#include "usv_fusion/program/guarded_main.hpp"
 
 namespace {
 
@@ -418,4 +418,4 @@ static int program_main(int argc, char** argv) {
   return 0;
 }
 
-int main(int argc, char** argv) { return usv_fusion::io::guarded_main("sensor_emulator", argc, argv, program_main); }
+int main(int argc, char** argv) { return usv_fusion::program::guarded_main("sensor_emulator", argc, argv, program_main); }

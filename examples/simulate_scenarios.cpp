@@ -4,14 +4,14 @@
 // Section V, for each scenario: a Monte Carlo over seeds of Simulator -> timestamped log ->
 // SampleDecoder -> FusionEngine (UKF; and the EKF and the paper's 5-state UKF on the same log),
 // under the paper's conditions (the simulator's defaults) with the engine on paper_conditions()
-// (engine/config_presets.hpp). At sea (issue 9, eval/at_sea.hpp): both scenarios with every
+// (engine/config/presets.hpp). At sea (issue 9, eval/at_sea.hpp): both scenarios with every
 // standard at-sea effect, --sea-seeds seeds, the engine on its embedded defaults (EngineConfig{},
 // tuned for a consumer receiver at sea), scored by the five criteria per seed. With --config
 // both parts use that file. Writes CSVs of truth, raw and fused (seed 0), RMSE over time across
 // seeds, per-seed RMSEs, at_sea/<scenario>_seeds.csv and _seed0_{fused,gps}.csv, summary.json ("scenario1", "scenario2",
 // "at_sea"), summary.md, and the figures (scripts/plot_results.py, matplotlib, run without a shell).
-// Every file is written whole or not at all (io/output_file.hpp). Exit status
-// (io/exit_codes.hpp): 0 done; 1 a file cannot be written or plotting failed (path and reason on
+// Every file is written whole or not at all (program/output_file.hpp). Exit status
+// (program/exit_codes.hpp): 0 done; 1 a file cannot be written or plotting failed (path and reason on
 // standard error; the files written before stay complete); 2 usage or configuration error.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -26,16 +26,16 @@
 #include <thread>
 #include <unistd.h>
 
-#include "usv_fusion/engine/config_presets.hpp"
+#include "usv_fusion/engine/config/presets.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
 #include "usv_fusion/eval/monte_carlo.hpp"
-#include "usv_fusion/io/cli.hpp"
-#include "usv_fusion/io/exit_codes.hpp"
-#include "usv_fusion/io/output_file.hpp"
-#include "usv_fusion/io/run_program.hpp"
-#include "usv_fusion/log.hpp"
+#include "usv_fusion/program/cli.hpp"
+#include "usv_fusion/program/exit_codes.hpp"
+#include "usv_fusion/program/output_file.hpp"
+#include "usv_fusion/program/run_program.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/engine/config_yaml.hpp"
+#include "usv_fusion/engine/config/yaml.hpp"
 
 namespace fs = std::filesystem;
 using namespace usv_fusion;
@@ -48,9 +48,9 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-/// Writes the file at p with fill(std::ostream&): complete, or not at all (io::Error names it).
+/// Writes the file at p with fill(std::ostream&): complete, or not at all (program::Error names it).
 template <class Fill> void write_file(const fs::path& p, Fill&& fill) {
-  io::OutputFile f(p.string());
+  program::OutputFile f(p.string());
   fill(f.stream());
   f.commit();
 }
@@ -400,8 +400,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "write the CSVs and tables only");
   app.add_flag("--no-ekf", no_ekf, "skip the EKF comparison");
   app.add_flag("--no-paper-model", no_paper, "skip the paper's 5-state UKF");
-  if (const auto rc = io::parse_command_line(app, argc, argv)) return *rc;
-  io::prepare_signals_for_output();
+  if (const auto rc = program::parse_command_line(app, argc, argv)) return *rc;
+  program::prepare_signals_for_output();
 
   eval::RunOptions opt;
   eval::AtSeaOptions sea;
@@ -409,9 +409,9 @@ int main(int argc, char** argv) {
     opt.engine = config_path.empty() ? paper_conditions() : *c;  // the paper's sensors
     sea.engine = *c;                                             // EngineConfig{} without --config
   } else {
-    return io::kExitUsage;
+    return program::kExitUsage;
   }
-  const std::string section_v_engine = config_path.empty() ? "paper_conditions() (engine/config_presets.hpp)" : config_path;
+  const std::string section_v_engine = config_path.empty() ? "paper_conditions() (engine/config/presets.hpp)" : config_path;
   const std::string sea_engine = config_path.empty() ? "embedded defaults (EngineConfig{})" : config_path;
   opt.run_ekf = !no_ekf;
   opt.run_paper = !no_paper;
@@ -475,20 +475,20 @@ int main(int argc, char** argv) {
       const fs::path script = find_plot_script();
       if (script.empty()) {
         std::cerr << "simulate_scenarios: plot_results.py not found (set USV_FUSION_PLOT_SCRIPT); CSVs are written\n";
-        return io::kExitFailure;
+        return program::kExitFailure;
       }
       // An argument vector, no shell: the folder's name is passed as it is, quotes and all.
       const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-      const io::ProgramResult r = io::run_program({py, script.string(), out.string()});
+      const program::ProgramResult r = program::run_program({py, script.string(), out.string()});
       if (!r.ok()) {
         std::cerr << "simulate_scenarios: plotting failed (" << py << " " << script.string() << ": " << r.describe()
                   << "); CSVs and summary are written\n";
-        return io::kExitFailure;
+        return program::kExitFailure;
       }
     }
-  } catch (const std::exception& e) {  // io::Error names the file; filesystem_error the folder
+  } catch (const std::exception& e) {  // program::Error names the file; filesystem_error the folder
     std::cerr << "simulate_scenarios: " << e.what() << "\n";
-    return io::kExitFailure;
+    return program::kExitFailure;
   }
-  return io::kExitOk;
+  return program::kExitOk;
 }

@@ -39,9 +39,9 @@ gcovr "${common[@]}" --filter "$root/include/" --filter "$root/src/" --print-sum
 gcovr "${common[@]}" --filter "$root/include/" --filter "$root/src/" --branches --txt "$BUILD/coverage/branches.txt" >/dev/null
 echo "coverage: branches (include/ and src/): $(tail -n 2 "$BUILD/coverage/branches.txt" | head -n 1)"
 echo "coverage: core, include/usv_fusion/ outside sim/ and eval/"
-gcovr "${common[@]}" --filter "$root/include/usv_fusion/" --exclude "$root/include/usv_fusion/sim/" \
-  --exclude "$root/include/usv_fusion/eval/" --sort-percentage --txt "$BUILD/coverage/core.txt" >/dev/null
+gcovr "${common[@]}" --filter "$root/include/usv_fusion/" --exclude "$root/src/sim/include/usv_fusion/sim/" \
+  --exclude "$root/src/sim/include/usv_fusion/eval/" --sort-percentage --txt "$BUILD/coverage/core.txt" >/dev/null
 cat "$BUILD/coverage/core.txt"
-gcovr "${common[@]}" --filter "$root/include/usv_fusion/" --exclude "$root/include/usv_fusion/sim/" \
-  --exclude "$root/include/usv_fusion/eval/" --branches --txt "$BUILD/coverage/core_branches.txt" >/dev/null
+gcovr "${common[@]}" --filter "$root/include/usv_fusion/" --exclude "$root/src/sim/include/usv_fusion/sim/" \
+  --exclude "$root/src/sim/include/usv_fusion/eval/" --branches --txt "$BUILD/coverage/core_branches.txt" >/dev/null
 echo "coverage: core branches: $(tail -n 2 "$BUILD/coverage/core_branches.txt" | head -n 1)"

@@ -3,14 +3,21 @@ include(GoogleTest)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib QUIET)
 
-# Every test/test_<name>.cpp is one GoogleTest program (so a test may replace
-# operator new to count allocations without touching the others).
-file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# Every test/<layer>/test_<name>.cpp is one GoogleTest program (so a test may replace operator
+# new to count allocations without touching the others). The folders follow the library's layers;
+# their shared helpers are in support/ (and in a layer's folder when only that layer uses them),
+# included from test/ as "support/<name>.hpp".
+file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+# What the tests share that is compiled once (support/*.cpp).
+add_library(usv_fusion_test_support STATIC support/spd.cpp)
+target_include_directories(usv_fusion_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(usv_fusion_test_support PUBLIC Eigen3::Eigen PRIVATE usv_fusion_warnings)
 foreach(_src ${_test_sources})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
-  target_link_libraries(${_name} PRIVATE usv_fusion::sim usv_fusion_warnings
-                        GTest::gtest GTest::gtest_main Threads::Threads)
+  target_include_directories(${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${_name} PRIVATE usv_fusion::engine usv_fusion::sim usv_fusion_test_support
+                        usv_fusion_warnings GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_definitions(${_name} PRIVATE
     USV_FUSION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     USV_FUSION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

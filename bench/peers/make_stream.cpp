@@ -15,13 +15,13 @@
 #include <iostream>
 #include <string>
 
-#include <usv_fusion/angles.hpp>
-#include <usv_fusion/geodesy.hpp>
-#include <usv_fusion/log.hpp>
+#include <usv_fusion/core/angles.hpp>
+#include <usv_fusion/core/geodesy.hpp>
+#include <usv_fusion/replay/log.hpp>
 #include <usv_fusion/nmea/decoder.hpp>
 #include <usv_fusion/sim/scenarios.hpp>
 #include <usv_fusion/sim/simulator.hpp>
-#include <usv_fusion/io/guarded_main.hpp>
+#include <usv_fusion/program/guarded_main.hpp>
 
 using namespace usv_fusion;
 
@@ -105,4 +105,4 @@ static int program_main(int argc, char** argv) {
   return 0;
 }
 
-int main(int argc, char** argv) { return usv_fusion::io::guarded_main("make_stream", argc, argv, program_main); }
+int main(int argc, char** argv) { return usv_fusion::program::guarded_main("make_stream", argc, argv, program_main); }

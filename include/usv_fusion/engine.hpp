@@ -11,5 +11,5 @@
 //   engine/gated_channel.hpp      gate, rejection runs, resets (eq. 5 rows)
 //   engine/nav_state_builder.hpp  NavState and its flags
 //   engine/counters.hpp           SampleOutcome, EngineCounters
-//   engine/config.hpp, config_schema.hpp, config_validation.hpp, config_yaml.hpp   configuration
+//   engine/config/engine_config.hpp, config_schema.hpp, config_validation.hpp, config_yaml.hpp   configuration
 #include "usv_fusion/engine/fusion_engine.hpp"

@@ -14,11 +14,11 @@
 #include <cstring>
 #include <string_view>
 
-#include "usv_fusion/nav_state.hpp"
+#include "usv_fusion/core/nav_state.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/nmea/sentence.hpp"
 #include "usv_fusion/output/nav_nmea.hpp"
-#include "usv_fusion/replay.hpp"
+#include "usv_fusion/replay/replay.hpp"
 #include "usv_fusiond/command.hpp"
 #include "usv_fusiond/seqlock.hpp"
 #include "usv_fusiond/task_stats.hpp"

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/engine/config.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/engine.hpp"
-#include "usv_fusion/log.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/output/json_line.hpp"
 #include "usv_fusion/output/nav_nmea.hpp"
-#include "usv_fusion/replay.hpp"
+#include "usv_fusion/replay/replay.hpp"
 #include "usv_fusiond/pipeline.hpp"
 #include "usv_fusiond/status.hpp"
 

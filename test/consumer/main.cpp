@@ -1,4 +1,4 @@
-#include <usv_fusion/angles.hpp>
+#include <usv_fusion/core/angles.hpp>
 #include <cstdio>
 int main() {
   const double h = usv_fusion::yaw_to_heading_deg(usv_fusion::heading_deg_to_yaw(123.0));

@@ -1,13 +1,11 @@
-# Fuzz targets (issue 13): each fuzz_<name>.cpp defines LLVMFuzzerTestOneInput.
+# Fuzz targets: each fuzz_<name>.cpp defines LLVMFuzzerTestOneInput.
 #  - With the tests: fuzz_<name>_inputs, the target linked with run_inputs.cpp. ctest runs it on
 #    the checked-in regression inputs (regressions/<name>/) and the test data, so every input a
 #    fuzzer ever broke stays a test (scripts/sanitize.sh runs these under ASan/UBSan too).
 #  - With USV_FUSION_BUILD_FUZZERS=ON and clang: fuzz_<name>, the libFuzzer program
 #    (-fsanitize=fuzzer,address,undefined) that scripts/fuzz.sh runs.
 set(_fuzz_targets nmea log replay config)
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/usv_fusiond/command.hpp AND EXISTS ${PROJECT_SOURCE_DIR}/src/usv_fusiond/line_assembler.hpp)
-  list(APPEND _fuzz_targets control)
-endif()
+list(APPEND _fuzz_targets control)
 
 set(_shared_nmea ${PROJECT_SOURCE_DIR}/../shared/data/nmea)
 set(_regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
@@ -42,7 +40,9 @@ foreach(_name ${_fuzz_targets})
   if(USV_FUSION_BUILD_TESTS)
     add_executable(fuzz_${_name}_inputs ${_src} run_inputs.cpp)
     usv_fuzz_link(fuzz_${_name}_inputs ${_name})
-    target_link_libraries(fuzz_${_name}_inputs PRIVATE usv_fusion_warnings)
+    # The regression runners link the compiled engine; the libFuzzer programs below compile it
+    # themselves, so that it is instrumented for coverage.
+    target_link_libraries(fuzz_${_name}_inputs PRIVATE usv_fusion::engine usv_fusion_warnings)
     add_test(NAME fuzz_${_name}_inputs COMMAND fuzz_${_name}_inputs ${_inputs_${_name}})
   endif()
   if(USV_FUSION_BUILD_FUZZERS)

@@ -1,5 +1,5 @@
 // Fuzz target: the YAML configuration loader, exactly as the programs use it
-// (engine/config_yaml.hpp load_config_or_report on a file). Contract checked:
+// (engine/config/yaml.hpp load_config_or_report on a file). Contract checked:
 //   - it returns a configuration or reports; no other exception escapes (the programs catch
 //     only ConfigError there: anything else would terminate fuse_log);
 //   - a configuration it returns passes validate() and constructs a FusionEngine.
@@ -13,7 +13,7 @@
 #include <string>
 
 #include <usv_fusion/engine.hpp>
-#include <usv_fusion/engine/config_yaml.hpp>
+#include <usv_fusion/engine/config/yaml.hpp>
 
 #include "fuzz_check.hpp"
 

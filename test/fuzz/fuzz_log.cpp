@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include <usv_fusion/log.hpp>
+#include <usv_fusion/replay/log.hpp>
 
 #include "fuzz_check.hpp"
 

@@ -11,7 +11,7 @@
 //     the engine has not confirmed -- must not move the grid), and finish() emits nothing past
 //     the engine's time. (A rejected sentence's receive time does move the grid within jump_s:
 //     the time passed even if the content was corrupt.)
-//   - feed_log with two threads (replay_pipeline.hpp) emits the same states, bit for bit, and
+//   - feed_log with two threads (replay/pipeline.hpp) emits the same states, bit for bit, and
 //     ends with the same replay, decoder and engine counters as with one.
 #include <algorithm>
 #include <cmath>
@@ -24,7 +24,7 @@
 #include <vector>
 
 #include <usv_fusion/engine.hpp>
-#include <usv_fusion/replay.hpp>
+#include <usv_fusion/replay/replay.hpp>
 
 #include "fuzz_check.hpp"
 

@@ -23,10 +23,10 @@
 #include <utility>
 #include <variant>
 
-#include "usv_fusion/angles.hpp"
+#include "usv_fusion/core/angles.hpp"
 #include "usv_fusion/engine/compass_policy.hpp"
-#include "usv_fusion/engine/config.hpp"
-#include "usv_fusion/engine/config_validation.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
+#include "usv_fusion/engine/config/validation.hpp"
 #include "usv_fusion/engine/counters.hpp"
 #include "usv_fusion/engine/gated_channel.hpp"
 #include "usv_fusion/engine/gps_policy.hpp"
@@ -39,13 +39,13 @@
 #include "usv_fusion/engine/propagator.hpp"
 #include "usv_fusion/engine/time_base.hpp"
 #include "usv_fusion/filter/ukf.hpp"
-#include "usv_fusion/geodesy.hpp"
+#include "usv_fusion/core/geodesy.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
 #include "usv_fusion/models/usv_gps_error_model.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/nav_state.hpp"
-#include "usv_fusion/samples.hpp"
+#include "usv_fusion/core/nav_state.hpp"
+#include "usv_fusion/core/samples.hpp"
 
 namespace usv_fusion {
 
@@ -75,18 +75,7 @@ template <class Filter> class BasicFusionEngine {
   using StateCov = typename Model::StateCov;
   using Input = typename Model::Input;
 
-  explicit BasicFusionEngine(const EngineConfig& config = {})
-      : cfg_(checked(config)), filter_(detail::make_filter<Filter>(cfg_)), time_(cfg_.timing), propagator_(cfg_),
-        leveller_(cfg_.imu), gps_(cfg_.gps, cfg_.plausibility), compass_(cfg_.compass), init_(cfg_),
-        gps_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
-        rtk_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
-        vel_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_accel_mps2),
-        heading_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections,
-                         deg2rad(cfg_.plausibility.max_turn_rate_dps)),
-        measurement_time_(cfg_.gps), history_(cfg_.timing.history_s, cfg_.gps.latency_s > 0.0 || cfg_.gps.align_utc),
-        builder_(cfg_) {
-    if (cfg_.datum.use_configured) plane_.emplace(cfg_.datum.lat_deg, cfg_.datum.lon_deg, cfg_.datum.alt_m);
-  }
+  explicit BasicFusionEngine(const EngineConfig& config = {});
 
   /// One sample, in receive-time order. Counted in exactly one counter (counters()).
   void push(const SensorSample& s);
@@ -108,13 +97,7 @@ template <class Filter> class BasicFusionEngine {
   /// not one per sentence) into the filter. Optional: every push and read is correct without it;
   /// state() and state_at() are constant time again after it. Replay (fuse_log, the daemon) calls it
   /// before output. A fault there leaves the filter without them, flagged and counted (late_faults).
-  void settle() {
-    if (!history_.replay_deferred()) return;
-    if (history_.finish_replay(filter_) == Past::LateResult::fault) {
-      ++counters_.late_faults;
-      fault_since_init_ = true;
-    }
-  }
+  void settle();
   /// The magnetic variation used for the last magnetic heading, and where it came from.
   const MagneticVariation& magnetic_variation() const { return compass_.variation(); }
 
@@ -464,10 +447,31 @@ template <class Filter> class BasicFusionEngine {
   double last_compass_used_t_ = -std::numeric_limits<double>::infinity();
 };
 
-// The members every caller reaches the engine through, defined out of the class so that they are
-// not inline: with the project's explicit instantiations (engine/instances.hpp) a program then
-// compiles none of the engine. One overload per sample type, not a member template: an explicit
-// instantiation does not cover member templates, so every program would compile handle() again.
+// The members every caller reaches the engine through (construction, push, settle, the reads),
+// defined out of the class so that they are not inline: with the compiled engine
+// (engine/instances.hpp) a program then compiles none of the engine. One overload per sample type,
+// not a member template: an explicit instantiation does not cover member templates, so every
+// program would compile handle() again.
+template <class Filter>
+BasicFusionEngine<Filter>::BasicFusionEngine(const EngineConfig& config)
+    : cfg_(checked(config)), filter_(detail::make_filter<Filter>(cfg_)), time_(cfg_.timing), propagator_(cfg_),
+      leveller_(cfg_.imu), gps_(cfg_.gps, cfg_.plausibility), compass_(cfg_.compass), init_(cfg_),
+      gps_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
+      rtk_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
+      vel_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_accel_mps2),
+      heading_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections,
+                       deg2rad(cfg_.plausibility.max_turn_rate_dps)),
+      measurement_time_(cfg_.gps), history_(cfg_.timing.history_s, cfg_.gps.latency_s > 0.0 || cfg_.gps.align_utc),
+      builder_(cfg_) {
+  if (cfg_.datum.use_configured) plane_.emplace(cfg_.datum.lat_deg, cfg_.datum.lon_deg, cfg_.datum.alt_m);
+}
+template <class Filter> void BasicFusionEngine<Filter>::settle() {
+  if (!history_.replay_deferred()) return;
+  if (history_.finish_replay(filter_) == Past::LateResult::fault) {
+    ++counters_.late_faults;
+    fault_since_init_ = true;
+  }
+}
 template <class Filter> void BasicFusionEngine<Filter>::push(const SensorSample& s) {
   ++counters_[std::visit([this](const auto& v) { return this->handle(v); }, s)];
 }

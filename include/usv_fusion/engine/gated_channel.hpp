@@ -10,7 +10,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "usv_fusion/chi_square.hpp"
+#include "usv_fusion/core/chi_square.hpp"
 #include "usv_fusion/filter/status.hpp"
 
 namespace usv_fusion {

@@ -15,10 +15,10 @@
 #include <cmath>
 #include <optional>
 
-#include "usv_fusion/angles.hpp"
-#include "usv_fusion/engine/config.hpp"
+#include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/engine/counters.hpp"
-#include "usv_fusion/samples.hpp"
+#include "usv_fusion/core/samples.hpp"
 
 namespace usv_fusion {
 

@@ -15,8 +15,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "usv_fusion/engine/config.hpp"
-#include "usv_fusion/samples.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
+#include "usv_fusion/core/samples.hpp"
 
 namespace usv_fusion {
 

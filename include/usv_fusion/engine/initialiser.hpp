@@ -13,9 +13,9 @@
 #include <cmath>
 #include <optional>
 
-#include "usv_fusion/angles.hpp"
-#include "usv_fusion/engine/config.hpp"
-#include "usv_fusion/geodesy.hpp"
+#include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
+#include "usv_fusion/core/geodesy.hpp"
 
 namespace usv_fusion {
 

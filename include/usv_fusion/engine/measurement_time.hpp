@@ -14,7 +14,7 @@
 #include <limits>
 #include <optional>
 
-#include "usv_fusion/engine/config.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 
 namespace usv_fusion {
 

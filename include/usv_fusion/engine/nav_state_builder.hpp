@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
-#include "usv_fusion/angles.hpp"
-#include "usv_fusion/engine/config.hpp"
-#include "usv_fusion/geodesy.hpp"
-#include "usv_fusion/nav_state.hpp"
+#include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
+#include "usv_fusion/core/geodesy.hpp"
+#include "usv_fusion/core/nav_state.hpp"
 
 namespace usv_fusion {
 

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <limits>
 
-#include "usv_fusion/engine/config.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/filter/status.hpp"
 #include "usv_fusion/models/usv_model.hpp"
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "usv_fusion/engine/config.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 
 namespace usv_fusion {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "usv_fusion/angles.hpp"
+#include "usv_fusion/core/angles.hpp"
 
 namespace usv_fusion {
 

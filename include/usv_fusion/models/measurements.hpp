@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <type_traits>
 
-#include "usv_fusion/angles.hpp"
+#include "usv_fusion/core/angles.hpp"
 #include "usv_fusion/models/usv_model.hpp"
 
 namespace usv_fusion {

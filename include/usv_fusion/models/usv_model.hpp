@@ -17,7 +17,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "usv_fusion/angles.hpp"
+#include "usv_fusion/core/angles.hpp"
 
 namespace usv_fusion {
 

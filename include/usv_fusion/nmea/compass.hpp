@@ -3,7 +3,7 @@
 // with deviation and variation, East positive). Headings in degrees clockwise from North.
 #include <optional>
 
-#include <usv_fusion/angles.hpp>
+#include <usv_fusion/core/angles.hpp>
 #include <usv_fusion/nmea/fields.hpp>
 #include <usv_fusion/nmea/gps.hpp>
 #include <usv_fusion/nmea/sentence.hpp>

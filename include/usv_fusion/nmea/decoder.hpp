@@ -32,9 +32,9 @@
 #include <type_traits>
 #include <utility>
 
-#include <usv_fusion/angles.hpp>
+#include <usv_fusion/core/angles.hpp>
 #include <usv_fusion/nmea/messages.hpp>
-#include <usv_fusion/samples.hpp>
+#include <usv_fusion/core/samples.hpp>
 
 namespace usv_fusion::nmea {
 

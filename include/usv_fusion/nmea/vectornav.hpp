@@ -4,7 +4,7 @@
 // (frames.hpp) is the one place that converts to the FLU body frame (DESIGN.md, Conventions).
 #include <Eigen/Core>
 
-#include <usv_fusion/frames.hpp>
+#include <usv_fusion/core/frames.hpp>
 
 #include <usv_fusion/nmea/fields.hpp>
 #include <usv_fusion/nmea/gps.hpp>

@@ -10,7 +10,7 @@
 #include <ostream>
 #include <system_error>
 
-#include "usv_fusion/nav_state.hpp"
+#include "usv_fusion/core/nav_state.hpp"
 
 namespace usv_fusion {
 

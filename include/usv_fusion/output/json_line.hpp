@@ -16,7 +16,7 @@
 #include <cstring>
 #include <string_view>
 
-#include "usv_fusion/nav_state.hpp"
+#include "usv_fusion/core/nav_state.hpp"
 
 namespace usv_fusion::output {
 

@@ -12,8 +12,8 @@
 #include <cstring>
 #include <string_view>
 
-#include "usv_fusion/angles.hpp"
-#include "usv_fusion/nav_state.hpp"
+#include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/core/nav_state.hpp"
 #include "usv_fusion/nmea/sentence_writer.hpp"
 
 namespace usv_fusion::output {

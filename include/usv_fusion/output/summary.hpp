@@ -7,7 +7,7 @@
 #include "usv_fusion/engine/compass_policy.hpp"
 #include "usv_fusion/engine/counters.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
-#include "usv_fusion/replay.hpp"
+#include "usv_fusion/replay/replay.hpp"
 
 namespace usv_fusion {
 

@@ -41,8 +41,8 @@
 #include <thread>
 #include <vector>
 
-#include <usv_fusion/engine/config.hpp>
-#include <usv_fusion/geodesy.hpp>
+#include <usv_fusion/engine/config/engine_config.hpp>
+#include <usv_fusion/core/geodesy.hpp>
 
 #include "replay_scenario.hpp"
 

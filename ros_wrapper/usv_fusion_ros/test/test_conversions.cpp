@@ -7,7 +7,7 @@
 #include <type_traits>
 
 #include <usv_fusion/engine.hpp>
-#include <usv_fusion/engine/config_presets.hpp>
+#include <usv_fusion/engine/config/presets.hpp>
 
 #include "usv_fusion_ros/conversions.hpp"
 #include "usv_fusion_ros/params.hpp"

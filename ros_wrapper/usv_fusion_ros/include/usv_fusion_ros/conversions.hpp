@@ -20,9 +20,9 @@
 #include <limits>
 #include <string>
 
-#include <usv_fusion/angles.hpp>
-#include <usv_fusion/nav_state.hpp>
-#include <usv_fusion/samples.hpp>
+#include <usv_fusion/core/angles.hpp>
+#include <usv_fusion/core/nav_state.hpp>
+#include <usv_fusion/core/samples.hpp>
 
 namespace usv_fusion_ros {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The node's parameters. Two kinds, both in the node's private namespace:
-//   - the library's configuration, key for key through its schema (engine/config_schema.hpp):
+//   - the library's configuration, key for key through its schema (engine/config/schema.hpp):
 //     ~<section>/<key> is the YAML file's <section>: <key>:, e.g. ~gps/std_m_at_hdop1, with the
 //     schema's type, default and range. `rosparam load config/usv_fusion.yaml ~` therefore
 //     configures the node exactly as the file configures the daemon and fuse_log;
@@ -18,10 +18,10 @@
 #include <string>
 #include <type_traits>
 
-#include <usv_fusion/engine/config.hpp>
-#include <usv_fusion/engine/config_schema.hpp>
-#include <usv_fusion/engine/config_validation.hpp>
-#include <usv_fusion/engine/config_yaml.hpp>
+#include <usv_fusion/engine/config/engine_config.hpp>
+#include <usv_fusion/engine/config/schema.hpp>
+#include <usv_fusion/engine/config/validation.hpp>
+#include <usv_fusion/engine/config/yaml.hpp>
 
 #include "usv_fusion_ros/conversions.hpp"
 
