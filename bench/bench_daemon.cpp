@@ -63,7 +63,7 @@ void sleep_until(std::int64_t ns) {
   }
 }
 
-fs::path daemon_path() { return fs::canonical("/proc/self/exe").parent_path().parent_path() / "src" / "usv_fusiond" / "usv_fusiond"; }
+fs::path daemon_path() { return fs::canonical("/proc/self/exe").parent_path().parent_path() / "src" / "daemon" / "usv_fusiond"; }
 
 struct Pty {
   int master = -1, slave = -1;

@@ -17,7 +17,7 @@ BUILD=${1:-build-dev}
 DURATION=${2:-3600}
 OUT=${SOAK_DIR:-$(mktemp -d /tmp/usv_soak.XXXXXX)}
 mkdir -p "$OUT"
-DAEMON=$BUILD/src/usv_fusiond/usv_fusiond
+DAEMON=$BUILD/src/daemon/usv_fusiond
 EMU=$BUILD/examples/sensor_emulator
 CLIENT=$BUILD/examples/control_client
 for b in "$DAEMON" "$EMU" "$CLIENT"; do

@@ -54,7 +54,7 @@ gcc -O2 -shared -fPIC -o "$OUT/shim.so" "$OUT/shim.c" -ldl -lpthread
   --duration $((DURATION + 20)) 2> "$OUT/emu.err" &
 EMU=$!
 for f in gps compass imu; do for _ in $(seq 100); do [ -e "$OUT/$f" ] && break; sleep 0.1; done; done
-LD_PRELOAD="$OUT/shim.so" "$BUILD/src/usv_fusiond/usv_fusiond" --gps "$OUT/gps" --compass "$OUT/compass" --imu "$OUT/imu" \
+LD_PRELOAD="$OUT/shim.so" "$BUILD/src/daemon/usv_fusiond" --gps "$OUT/gps" --compass "$OUT/compass" --imu "$OUT/imu" \
   --listen 127.0.0.1:0 --nmea-listen 127.0.0.1:0 --port-file "$OUT/port" --status off --autostart \
   --record "$OUT/rec.log" 2> "$OUT/daemon.err" &
 D=$!

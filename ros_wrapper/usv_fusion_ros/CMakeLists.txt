@@ -11,7 +11,7 @@ endif()
 
 set(_msg_deps roscpp std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs tf2 tf2_ros tf2_msgs)
 find_package(catkin REQUIRED COMPONENTS ${_msg_deps} rosgraph_msgs rosbag)
-find_package(usv_fusion 0.1 REQUIRED)
+find_package(usv_fusion 0.1 REQUIRED COMPONENTS sim)
 find_package(yaml-cpp REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
@@ -23,7 +23,7 @@ target_compile_options(usv_fusion_ros_warnings INTERFACE -Wall -Wextra)
 
 add_library(usv_fusion_ros_node STATIC src/fusion_node.cpp)
 target_include_directories(usv_fusion_ros_node PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(usv_fusion_ros_node PUBLIC usv_fusion::usv_fusion ${catkin_LIBRARIES} yaml-cpp
+target_link_libraries(usv_fusion_ros_node PUBLIC usv_fusion::engine ${catkin_LIBRARIES} yaml-cpp
                       ${GeographicLib_LIBRARIES} PRIVATE usv_fusion_ros_warnings)
 
 add_executable(usv_fusion_node src/usv_fusion_node.cpp)
@@ -33,7 +33,7 @@ target_link_libraries(usv_fusion_node PRIVATE usv_fusion_ros_node usv_fusion_ros
 # heading to a running node and reports latency, drops and the node's CPU.
 add_executable(realtime_probe tools/realtime_probe.cpp)
 target_include_directories(realtime_probe PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(realtime_probe PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
+target_link_libraries(realtime_probe PRIVATE usv_fusion::engine usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
 
 # roscpp's own cost of receiving imu/data: a subscriber with an empty inline callback.
 add_executable(bare_subscriber tools/bare_subscriber.cpp)
@@ -44,12 +44,12 @@ target_link_libraries(bare_subscriber PRIVATE ${catkin_LIBRARIES} usv_fusion_ros
 # spread behind the rostest's bounds.
 add_executable(replay_seeds tools/replay_seeds.cpp)
 target_include_directories(replay_seeds PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(replay_seeds PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
+target_link_libraries(replay_seeds PRIVATE usv_fusion::engine usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
 
 # The rostest's run as a bag, with the truth (README: rosbag example, side-by-side comparison).
 add_executable(scenario_to_bag tools/scenario_to_bag.cpp)
 target_include_directories(scenario_to_bag PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(scenario_to_bag PRIVATE usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
+target_link_libraries(scenario_to_bag PRIVATE usv_fusion::engine usv_fusion::sim ${catkin_LIBRARIES} usv_fusion_ros_warnings)
 
 install(TARGETS usv_fusion_node realtime_probe bare_subscriber scenario_to_bag replay_seeds RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -76,7 +76,7 @@ if(CATKIN_ENABLE_TESTING)
   # `colcon test` runs it through ctest.
   add_executable(replay_test test/replay_test.cpp)
   target_include_directories(replay_test PRIVATE include ${catkin_INCLUDE_DIRS})
-  target_link_libraries(replay_test PRIVATE usv_fusion::sim ${catkin_LIBRARIES} ${GeographicLib_LIBRARIES} GTest::gtest usv_fusion_ros_warnings)
+  target_link_libraries(replay_test PRIVATE usv_fusion::engine usv_fusion::sim ${catkin_LIBRARIES} ${GeographicLib_LIBRARIES} GTest::gtest usv_fusion_ros_warnings)
   add_rostest(test/usv_fusion_node.test DEPENDENCIES replay_test usv_fusion_node)
   set(_rostest_ctest _ctest_${PROJECT_NAME}_rostest_test_usv_fusion_node.test)
   set_tests_properties(${_rostest_ctest} PROPERTIES TIMEOUT 900

@@ -58,7 +58,7 @@ inline bool eventually(const std::function<bool()>& cond, double timeout_s) {
 }
 
 inline fs::path binary(const std::string& rel) { return fs::path(USV_FUSION_BINARY_DIR) / rel; }
-inline fs::path daemon_exe() { return binary("src/usv_fusiond/usv_fusiond"); }
+inline fs::path daemon_exe() { return binary("src/daemon/usv_fusiond"); }
 inline fs::path emulator_exe() { return binary("examples/sensor_emulator"); }
 inline fs::path client_exe() { return binary("examples/control_client"); }
 inline fs::path fuse_log_exe() { return binary("examples/fuse_log"); }
