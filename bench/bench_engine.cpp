@@ -9,13 +9,13 @@
 #include <vector>
 
 #include "usv_fusion/engine.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
 #include "usv_fusion/models/usv_gps_error_model.hpp"
 #include "usv_fusion/replay/replay.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
-#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;

@@ -1,4 +1,4 @@
-// Google Benchmark: fuse_log's whole path in one process (issue 13's target: >= 1 M sentences/s) on
+// Google Benchmark: fuse_log's whole path in one process (the target: >= 1 M sentences/s) on
 // a Section V mixed stream as at_sea_study --write-log writes it (scenario 2, every at-sea effect:
 // GGA + RMC 1 Hz with latency, HDG 10 Hz, VNYMR 50 Hz), held in memory: LogReader -> Replay ->
 // FusionEngine -> NavCsvWriter (10 Hz rows into a discarding stream). Items are sentences. Argument:
@@ -16,9 +16,9 @@
 
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
-#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/output/csv.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/replay/replay.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"

@@ -1,6 +1,6 @@
 // Time to simulate one whole scenario run (truth + every sentence through a callback sink),
 // and to write one VNYMR sentence. The Monte Carlo (100 seeds x 2 scenarios) budget rests on these.
-// Paper conditions (issue-3 faults) and at sea (issue 9: every effect, sim/at_sea.hpp); and the
+// Paper conditions (GPS and compass faults) and at sea (every effect, sim/at_sea.hpp); and the
 // hull's state at one instant, which the IMU, compass, GPS and the scoring each evaluate.
 #include <benchmark/benchmark.h>
 

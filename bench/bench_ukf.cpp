@@ -4,9 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "usv_fusion/filter/ekf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;

@@ -1,4 +1,4 @@
-// at_sea_study: issue 9's "at sea" Monte Carlo through the product's own path
+// at_sea_study: the "at sea" Monte Carlo through the product's own path
 // (Simulator -> timestamped log -> Replay -> FusionEngine), with the effects a small USV meets in
 // the Solent, and the per-seed check of the criteria the engine must meet.
 //   at_sea_study [--seeds N] [--scenario 1|2|survey|all] [--effects LIST | --ablation]
@@ -19,11 +19,11 @@
 #include "usv_fusion/eval/at_sea.hpp"
 #include "usv_fusion/program/cli.hpp"
 #include "usv_fusion/program/exit_codes.hpp"
+#include "usv_fusion/program/guarded_main.hpp"
 #include "usv_fusion/program/output_file.hpp"
 #include "usv_fusion/program/standard_output.hpp"
 #include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/program/guarded_main.hpp"
 
 using namespace usv_fusion;
 
@@ -127,7 +127,7 @@ static int program_main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "seeds per scenario and effect set")->check(CLI::Range(1, 100000));
   app.add_option("--scenario", scenario, "1, 2, survey or all")->check(CLI::IsMember({"1", "2", "survey", "all"}));
   auto* eff = app.add_option("--effects", effects, "comma-separated effects (all, every, none, name, -name)");
-  auto* abl = app.add_flag("--ablation", ablation, "issue 9's rows: all; without waves; without waves, trim, heel; white GPS");
+  auto* abl = app.add_flag("--ablation", ablation, "the ablation's rows: all; without waves; without waves, trim, heel; white GPS");
   eff->excludes(abl);
   abl->excludes(eff);
   app.add_option("--config", config_path, "engine configuration (YAML); default: the embedded defaults");
@@ -168,7 +168,7 @@ static int program_main(int argc, char** argv) {
                 << rows.front().effects.to_string() << ") to " << log_path << "\n";
       return 0;
     }
-    std::printf("# At sea (issue 9): %d seeds from %llu, engine %s, GST %s\n", seeds,
+    std::printf("# At sea: %d seeds from %llu, engine %s, GST %s\n", seeds,
                 static_cast<unsigned long long>(first_seed), config_path.empty() ? "embedded defaults" : config_path.c_str(),
                 gst ? "on" : "off");
     for (const auto& sc : scenarios) {

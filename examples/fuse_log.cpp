@@ -19,13 +19,13 @@
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/engine/config/yaml.hpp"
-#include "usv_fusion/program/cli.hpp"
-#include "usv_fusion/program/exit_codes.hpp"
-#include "usv_fusion/program/output_file.hpp"
 #include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/output/summary.hpp"
-#include "usv_fusion/replay/replay.hpp"
+#include "usv_fusion/program/cli.hpp"
+#include "usv_fusion/program/exit_codes.hpp"
 #include "usv_fusion/program/guarded_main.hpp"
+#include "usv_fusion/program/output_file.hpp"
+#include "usv_fusion/replay/replay.hpp"
 
 using namespace usv_fusion;
 

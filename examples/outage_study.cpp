@@ -1,4 +1,4 @@
-// outage_study: how the product's engine and the paper's 5-state engine ride out issue 3's faults
+// outage_study: how the product's engine and the paper's 5-state engine ride out GPS and compass faults
 // (five 60 m GPS jumps, five 45 deg compass jumps, a 30 s GPS outage) on scenario 2, seed by seed,
 // and what GPS velocity updates are worth.
 //   outage_study [--seeds N] [--config YAML]
@@ -13,14 +13,14 @@
 #include <iostream>
 
 #include "usv_fusion/engine/config/presets.hpp"
+#include "usv_fusion/engine/config/yaml.hpp"
 #include "usv_fusion/eval/scenario_run.hpp"
 #include "usv_fusion/program/cli.hpp"
 #include "usv_fusion/program/exit_codes.hpp"
+#include "usv_fusion/program/guarded_main.hpp"
 #include "usv_fusion/program/standard_output.hpp"
 #include "usv_fusion/sim/faults.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/engine/config/yaml.hpp"
-#include "usv_fusion/program/guarded_main.hpp"
 
 using namespace usv_fusion;
 
@@ -62,7 +62,7 @@ static int program_main(int argc, char** argv) {
   no_vel.engine.gps.use_velocity = false;
   no_vel.run_paper = false;
 
-  std::printf("scenario2 with issue-3 faults; outage %.0f..%.0f s. Max position error [m]:\n", t0, t1);
+  std::printf("scenario2 with GPS and compass faults; outage %.0f..%.0f s. Max position error [m]:\n", t0, t1);
   std::printf("seed | 8-state UKF: in outage, 5..120 s after | paper 5-state UKF: in outage, after | 8-state pos RMSE with / without GPS velocity [m]\n");
   int product_over = 0, paper_over = 0;
   double worst_product = 0.0, worst_paper = 0.0;

@@ -33,10 +33,10 @@
 #include <string>
 #include <vector>
 
+#include "usv_fusion/program/guarded_main.hpp"
 #include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
-#include "usv_fusion/program/guarded_main.hpp"
 
 namespace {
 

@@ -1,10 +1,10 @@
-// simulate_scenarios: the paper's Section V and issue 9's "at sea" Monte Carlo through the
+// simulate_scenarios: the paper's Section V and the "at sea" Monte Carlo through the
 // product's own path.
 //   simulate_scenarios --out DIR [--seeds N] [--sea-seeds N] [--threads N] [--config YAML] [--no-plots]
 // Section V, for each scenario: a Monte Carlo over seeds of Simulator -> timestamped log ->
 // SampleDecoder -> FusionEngine (UKF; and the EKF and the paper's 5-state UKF on the same log),
 // under the paper's conditions (the simulator's defaults) with the engine on paper_conditions()
-// (engine/config/presets.hpp). At sea (issue 9, eval/at_sea.hpp): both scenarios with every
+// (engine/config/presets.hpp). At sea (eval/at_sea.hpp): both scenarios with every
 // standard at-sea effect, --sea-seeds seeds, the engine on its embedded defaults (EngineConfig{},
 // tuned for a consumer receiver at sea), scored by the five criteria per seed. With --config
 // both parts use that file. Writes CSVs of truth, raw and fused (seed 0), RMSE over time across
@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "usv_fusion/engine/config/presets.hpp"
+#include "usv_fusion/engine/config/yaml.hpp"
 #include "usv_fusion/eval/at_sea.hpp"
 #include "usv_fusion/eval/monte_carlo.hpp"
 #include "usv_fusion/program/cli.hpp"
@@ -35,7 +36,6 @@
 #include "usv_fusion/program/run_program.hpp"
 #include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
-#include "usv_fusion/engine/config/yaml.hpp"
 
 namespace fs = std::filesystem;
 using namespace usv_fusion;
@@ -204,7 +204,7 @@ std::string markdown(const std::vector<std::pair<eval::ScenarioSummary, sim::Sce
 }
 
 
-// --- at sea (issue 9) ---
+// --- at sea ---
 
 const char* verdict(bool ok) { return ok ? "PASS" : "FAIL"; }
 
@@ -316,7 +316,7 @@ void write_at_sea_track(const fs::path& dir, const std::string& name, const sim:
 std::string at_sea_markdown(const std::vector<eval::AtSeaStudy>& studies, const std::string& engine_name) {
   std::ostringstream o;
   if (studies.empty()) return {};
-  o << "\n# At sea (issue 9): the five criteria per seed (" << studies.front().seeds.size() << " seeds per scenario)\n\n";
+  o << "\n# At sea: the five criteria per seed (" << studies.front().seeds.size() << " seeds per scenario)\n\n";
   o << "Effects: " << studies.front().effects.to_string() << " (docs/scenarios.md, \"At sea\"); engine: " << engine_name
     << ".\n\n";
   o << "| criterion (must hold on every seed) |";
@@ -392,7 +392,7 @@ int main(int argc, char** argv) {
   bool no_plots = false, no_ekf = false, no_paper = false;
   app.add_option("--out", out_dir, "results folder to write")->required();
   app.add_option("--seeds", seeds, "Section V: Monte Carlo seeds per scenario")->check(CLI::Range(1, 100000));
-  app.add_option("--sea-seeds", sea_seeds, "at sea (issue 9): seeds per scenario (0: skip)")->check(CLI::Range(0, 100000));
+  app.add_option("--sea-seeds", sea_seeds, "at sea: seeds per scenario (0: skip)")->check(CLI::Range(0, 100000));
   app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--config", config_path,
                  "engine configuration (YAML) for both parts; default: paper_conditions() for Section V, the embedded "

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every benchmark in one run, written to one JSON file (issue 13):
+# Every benchmark in one run, written to one JSON file:
 #   - our Google Benchmark programs (bench/: bench_nmea, bench_ukf, bench_engine), every repetition;
 #   - the peer comparisons on the same files, from the library's simulator (bench/peers/make_stream):
 #       our framer + decoder  vs the Rust `nmea` crate (cargo, crates.io) and pynmea2 (PyPI),

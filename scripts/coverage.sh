@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Line and branch coverage of include/ and src/ by the whole test suite (issue 13), with gcovr,
+# Line and branch coverage of include/ and src/ by the whole test suite, with gcovr,
 # in its own build folder build-cov/ (gcc --coverage -O0).
 #   ./scripts/coverage.sh            configure, build, run ctest, report
 #   ./scripts/coverage.sh --report   report again from the last run's data

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# libFuzzer targets (test/fuzz/, issue 13), built with Debian's clang in build-fuzz/ with ASan and UBSan.
+# libFuzzer targets (test/fuzz/), built with Debian's clang in build-fuzz/ with ASan and UBSan.
 #   ./scripts/fuzz.sh --ci                  every target for FUZZ_SECONDS (default 60) s: what CI runs
 #   ./scripts/fuzz.sh --long HOURS          the long run: HOURS shared among the targets, run one
 #                                           after another (FUZZ_PARALLEL=N runs N at once)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""How often can ANY filter beat the at-sea "floor" (issue 9, criterion 1)?
+"""How often can ANY filter beat the at-sea "floor" (criterion 1)?
 
 usage: PATH=/usr/bin:$PATH python3 scripts/gm_floor_bound.py [--runs N] [--seed S]
 

@@ -18,7 +18,7 @@ Differences from FilterPy's defaults, all through its documented hooks:
     first update at one time step still describes the pre-update state;
   * angle-aware hooks: MerweScaledSigmaPoints(subtract=...), x_mean_fn / z_mean_fn,
     residual_x / residual_z and state_add wrap the heading to (-pi, pi]; the means are the
-    weighted mean of wrapped differences about sigma point 0 (DESIGN.md, Numerics).
+    weighted mean of wrapped differences about sigma point 0 (docs/design.md, The filter's numerics).
 """
 import argparse
 import json

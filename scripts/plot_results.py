@@ -580,7 +580,7 @@ def load_scenario(root, name):
 
 
 # ----------------------------------------------------------------------------------------------
-# at sea (issue 9): one seed's errors over time
+# at sea: one seed's errors over time
 
 def fig_at_sea(root, sea):
     """RESULTS_DIR/at_sea/fig_at_sea_seed0.png: per scenario, seed 0's raw GPS error, the norm of
@@ -628,7 +628,7 @@ def main(argv):
         raise MissingInput("required file missing: %s" % sp)
     with open(sp) as f:
         summary = json.load(f)
-    names = sorted(k for k, v in summary.items() if isinstance(v, dict) and k != "at_sea")  # at_sea: issue 9's table
+    names = sorted(k for k, v in summary.items() if isinstance(v, dict) and k != "at_sea")  # at_sea: the at-sea table
     if not names:
         raise MissingInput("%s lists no scenario" % sp)
     data = {n: load_scenario(root, n) for n in names}  # check every input before drawing anything

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite a second time, under AddressSanitizer + UndefinedBehaviorSanitizer
-# (issue 13), in its own build folder build-asan/, built with warnings as errors
+# in its own build folder build-asan/, built with warnings as errors
 # (USV_FUSION_STRICT). Any report aborts the test that made it.
 #   ./scripts/sanitize.sh            configure, build everything, run ctest
 #   ./scripts/sanitize.sh -R engine  extra arguments go to ctest

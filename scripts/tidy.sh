@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# clang-tidy over the project's own translation units (issue 13) with the checked-in .clang-tidy:
+# clang-tidy over the project's own translation units with the checked-in .clang-tidy:
 # src/, examples/, test/ (fuzz targets included), bench/; the headers they include from
 # include/usv_fusion/, src/, test/ and bench/ are checked through them (HeaderFilterRegex).
 #   ./scripts/tidy.sh                  every translation unit

@@ -1,4 +1,4 @@
-// Our framer + decoder on the peer benchmarks' files (issue 13; bench/peers/make_stream.cpp):
+// Our framer + decoder on the peer benchmarks' files (bench/peers/make_stream.cpp):
 // the bytes of the file in 4 KiB chunks through LineFramer and SampleDecoder, as a serial reader
 // does. USV_PEER_DATA names the directory with mixed.nmea and common.nmea. Items = sentences.
 #include <benchmark/benchmark.h>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Peer benchmark (issue 13): FilterPy 2.0.0's UnscentedKalmanFilter on the paper's 5-state model
+"""Peer benchmark: FilterPy 2.0.0's UnscentedKalmanFilter on the paper's 5-state model
 with the steps of ukf_steps.csv (bench/peers/make_stream.cpp): the same model (eqs. 1-4, heading at
 the interval's midpoint, as include/usv_fusion/models/usv_model.hpp), noise and steps as
 bench_peer_ukf. Sigma points: MerweScaledSigmaPoints(alpha=1, beta=2, kappa=0), the library's

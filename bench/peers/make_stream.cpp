@@ -1,4 +1,4 @@
-// make_stream: the inputs every peer benchmark reads (issue 13), from the library's own simulator
+// make_stream: the inputs every peer benchmark reads, from the library's own simulator
 // (scenario 2, seed 1: GGA + RMC at 1 Hz, HDG at 10 Hz, VNYMR at 50 Hz, receive-time order).
 //   make_stream OUT_DIR [SECONDS] [LOG_SEEDS] [UKF_SECONDS]
 // writes, in OUT_DIR:

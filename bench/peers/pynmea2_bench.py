@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Peer benchmark (issue 13): pynmea2 on a file of NMEA sentences.
+"""Peer benchmark: pynmea2 on a file of NMEA sentences.
     pynmea2_bench.py FILE REPETITIONS
 Each repetition parses every line with pynmea2.parse(check=True), over and over for at least
 0.3 s of CPU time, and records sentences per CPU second (time.process_time). Prints one JSON object like the Rust harness's."""

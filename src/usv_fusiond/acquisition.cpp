@@ -14,8 +14,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/nmea/framer.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusiond/clock.hpp"
 
 namespace asio = boost::asio;

@@ -111,8 +111,10 @@ struct NavSnapshot {
   std::uint32_t flags = 0;
   double lat_deg = 0, lon_deg = 0, east_m = 0, north_m = 0, ve_mps = 0, vn_mps = 0, yaw_rad = 0, heading_deg = 0;
   double std_east_m = 0, std_north_m = 0, std_ve_mps = 0, std_vn_mps = 0, std_heading_deg = 0;
-  double cov[25] = {};
+  double cov[usv_fusion::NavLayout::kNavDim * usv_fusion::NavLayout::kNavDim] = {};  // NavState::covariance, column-major
   double origin_lat_deg = 0, origin_lon_deg = 0;
+  /// NavState::covariance(i, j), i and j NavLayout's indices.
+  double covariance(int i, int j) const { return cov[j * usv_fusion::NavLayout::kNavDim + i]; }
 };
 
 inline NavSnapshot to_snapshot(const usv_fusion::NavState& s) {
@@ -132,8 +134,7 @@ inline NavSnapshot to_snapshot(const usv_fusion::NavState& s) {
   o.std_ve_mps = s.std_ve_mps;
   o.std_vn_mps = s.std_vn_mps;
   o.std_heading_deg = s.std_heading_deg;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 5; ++j) o.cov[i * 5 + j] = s.covariance(i, j);
+  Eigen::Map<usv_fusion::NavCovariance>(o.cov) = s.covariance;
   o.origin_lat_deg = s.origin_lat_deg;
   o.origin_lon_deg = s.origin_lon_deg;
   return o;
@@ -156,8 +157,7 @@ inline usv_fusion::NavState from_snapshot(const NavSnapshot& o) {
   s.std_ve_mps = o.std_ve_mps;
   s.std_vn_mps = o.std_vn_mps;
   s.std_heading_deg = o.std_heading_deg;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 5; ++j) s.covariance(i, j) = o.cov[i * 5 + j];
+  s.covariance = Eigen::Map<const usv_fusion::NavCovariance>(o.cov);
   s.origin_lat_deg = o.origin_lat_deg;
   s.origin_lon_deg = o.origin_lon_deg;
   return s;

@@ -91,41 +91,8 @@ double round_to(double v, double step) { return std::round(v / step) * step; }
 
 json engine_json(const usv_fusion::EngineCounters& c) {
   json j{{"samples", c.samples()}};
-  j["imu_used"] = c.imu_used;
-  j["imu_rejected"] = c.imu_rejected;
-  j["imu_implausible"] = c.imu_implausible;
-  j["gps_used"] = c.gps_used;
-  j["gps_no_fix"] = c.gps_no_fix;
-  j["gps_not_measured"] = c.gps_not_measured;
-  j["gps_low_quality"] = c.gps_low_quality;
-  j["gps_redundant"] = c.gps_redundant;
-  j["gps_gated"] = c.gps_gated;
-  j["gps_implausible"] = c.gps_implausible;
-  j["velocity_used"] = c.velocity_used;
-  j["velocity_unusable"] = c.velocity_unusable;
-  j["velocity_not_measured"] = c.velocity_not_measured;
-  j["velocity_redundant"] = c.velocity_redundant;
-  j["velocity_gated"] = c.velocity_gated;
-  j["velocity_implausible"] = c.velocity_implausible;
-  j["gst_received"] = c.gst_received;
-  j["compass_used"] = c.compass_used;
-  j["compass_redundant"] = c.compass_redundant;
-  j["compass_gated"] = c.compass_gated;
-  j["waiting_for_init"] = c.waiting_for_init;
-  j["out_of_order"] = c.out_of_order;
-  j["time_suspect"] = c.time_suspect;
-  j["non_finite"] = c.non_finite;
-  j["filter_faults"] = c.filter_faults;
-  j["gps_resets"] = c.gps_resets;
-  j["velocity_resets"] = c.velocity_resets;
-  j["compass_resets"] = c.compass_resets;
-  j["resets_refused"] = c.resets_refused;
-  j["time_jumps"] = c.time_jumps;
-  j["time_resets"] = c.time_resets;
-  j["gap_reinits"] = c.gap_reinits;
-  j["fault_reinits"] = c.fault_reinits;
-  j["late_faults"] = c.late_faults;
-  j["initialisations"] = c.initialisations;
+  for (const usv_fusion::CounterInfo& k : usv_fusion::kOutcomes) j[k.name] = c.*k.field;
+  for (const usv_fusion::CounterInfo& k : usv_fusion::kEvents) j[k.name] = c.*k.field;
   return j;
 }
 
@@ -364,7 +331,7 @@ std::string render_status_screen(const StatusData& s, int width) {
          st.heading_deg, sog, sog * 3600.0 / 1852.0, cog, st.east_m, st.north_m);
     line(out, width, "1-sigma  east %.2f m  north %.2f m  ve %.3f  vn %.3f m/s  heading %.2f deg   corr(e,n) %+.2f",
          st.std_east_m, st.std_north_m, st.std_ve_mps, st.std_vn_mps, st.std_heading_deg,
-         (st.std_east_m > 0 && st.std_north_m > 0) ? st.cov[1] / (st.std_east_m * st.std_north_m) : 0.0);
+         (st.std_east_m > 0 && st.std_north_m > 0) ? st.covariance(usv_fusion::NavLayout::PX, usv_fusion::NavLayout::PY) / (st.std_east_m * st.std_north_m) : 0.0);
     line(out, width, "State    %s   t %.2f s (%.2f s ago)", flags_text(st.flags).c_str(), st.t, s.now_s - st.t);
   } else {
     line(out, width, "Position -   (fusion not initialised: waiting for a GPS fix and a heading)");

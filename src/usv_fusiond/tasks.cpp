@@ -195,7 +195,7 @@ void OutputTask::drain_states() {
       const double hz = subscription_hz(sub);
       bool send = true;
       if (hz > 0.0) {  // the first state of each 1/hz interval
-        const auto k = static_cast<std::int64_t>(std::floor(s.t * hz + 1e-6));
+        const std::int64_t k = usv_fusion::TimeGrid(hz).interval(s.t);
         send = k != last_k_[i];
         if (send) last_k_[i] = k;
       }

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/engine.hpp"
-#include "usv_fusion/replay/log.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/output/json_line.hpp"
 #include "usv_fusion/output/nav_nmea.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/replay/replay.hpp"
 #include "usv_fusiond/pipeline.hpp"
 #include "usv_fusiond/status.hpp"

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/nmea/sentence_writer.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
 

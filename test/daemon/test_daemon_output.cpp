@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/nmea/messages.hpp"
 #include "usv_fusion/nmea/sentence_writer.hpp"
+#include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/output/json_line.hpp"
 #include "usv_fusion/output/nav_nmea.hpp"
 

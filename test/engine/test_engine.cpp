@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "engine/engine_test_util.hpp"
-#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/engine/config/presets.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 
 using namespace usv_fusion;
 using usv_fusion::testing::LineScenario;

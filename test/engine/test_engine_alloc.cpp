@@ -1,8 +1,8 @@
 // FusionEngine's steady state allocates nothing: global operator new is counted here.
 #include <gtest/gtest.h>
 
-#include "support/alloc_counter.hpp"
 #include "engine/engine_test_util.hpp"
+#include "support/alloc_counter.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/engine/config/presets.hpp"
 

@@ -2,8 +2,15 @@
 // GpsPolicy, CompassPolicy, Initialiser, GatedChannel, NavStateBuilder, the counters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
 
+#include "usv_fusion/core/frames.hpp"
+#include "usv_fusion/core/time_grid.hpp"
 #include "usv_fusion/engine/compass_policy.hpp"
 #include "usv_fusion/engine/counters.hpp"
 #include "usv_fusion/engine/gated_channel.hpp"
@@ -15,9 +22,9 @@
 #include "usv_fusion/engine/propagator.hpp"
 #include "usv_fusion/engine/time_base.hpp"
 #include "usv_fusion/filter/ukf.hpp"
-#include "usv_fusion/core/frames.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
+#include "usv_fusion/output/summary.hpp"
 
 using namespace usv_fusion;
 
@@ -432,4 +439,47 @@ TEST(EngineCounters, EveryOutcomeHasItsOwnCounter) {
   EXPECT_EQ(c.samples(), kNumSampleOutcomes);
   for (std::size_t i = 0; i < kNumSampleOutcomes; ++i) EXPECT_EQ(c[static_cast<SampleOutcome>(i)], 1u);
   EXPECT_EQ(c.gps_resets + c.time_resets + c.initialisations, 0u);  // events are not samples
+}
+
+// The counter table: every field of EngineCounters is named once, under a name that no other counter
+// has, and the summary prints one line per group with every counter of the group.
+TEST(EngineCounters, TheTableNamesEveryFieldOnce) {
+  std::vector<CounterInfo> all(std::begin(kOutcomes), std::end(kOutcomes));
+  all.insert(all.end(), std::begin(kEvents), std::end(kEvents));
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    names.insert(all[i].name);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(all[i].field, all[j].field) << all[i].name << " " << all[j].name;
+  }
+  EXPECT_EQ(names.size(), kNumSampleOutcomes + kNumEngineEvents);
+  EXPECT_STREQ(to_string(SampleOutcome::gps_gated), "gps_gated");
+  EXPECT_STREQ(to_string(SampleOutcome::filter_faults), "filter_faults");
+
+  EngineCounters c;
+  std::uint64_t v = 1;
+  for (const CounterInfo& k : all) c.*k.field = v++;
+  std::ostringstream os;
+  write_engine_counters(os, c);
+  const std::string text = os.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), static_cast<long>(CounterGroup::count_));
+  EXPECT_NE(text.find("engine: gps fixes used 4, no fix 5,"), std::string::npos) << text;
+  EXPECT_NE(text.find(", resets " + std::to_string(c.gps_resets) + "\n"), std::string::npos) << text;
+  for (const CounterInfo& k : all)
+    EXPECT_NE(text.find(std::string(k.label) + " " + std::to_string(c.*k.field)), std::string::npos) << k.name;
+}
+
+// ---- the output grid ----
+TEST(TimeGrid, ATimeOnAGridPointIsOnItThoughComputedInFloatingPoint) {
+  const TimeGrid g(10.0);
+  for (std::int64_t k = -100000; k <= 100000; k += 7) {
+    const double t = g.time(k);
+    EXPECT_EQ(g.at_or_after(t), k);
+    EXPECT_EQ(g.interval(t), k);
+    EXPECT_EQ(g.interval(0.1 * static_cast<double>(k)), k);  // the same time by another rounding
+    EXPECT_EQ(g.at_or_after(t + 1e-6), k + 1);
+    EXPECT_EQ(g.interval(t - 1e-6), k - 1);
+  }
+  const TimeGrid fifty(50.0);  // a ROS stamp of a 1 kHz IMU: 20 ms ticks, read from nanoseconds
+  for (std::int64_t ns = 0; ns < 10'000'000'000; ns += 1'000'000)
+    EXPECT_EQ(fifty.interval(static_cast<double>(ns) * 1e-9), ns / 20'000'000) << ns;
 }

@@ -1,4 +1,4 @@
-// Property tests of the configuration (issue 13), each from a fuzz finding of fuzz_config:
+// Property tests of the configuration, each from a fuzz finding of fuzz_config:
 //  - test/fuzz/regressions/config/ukf_alpha_underflow.yaml: every ukf.alpha/beta/kappa that
 //    validate() accepts gives Merwe weights (eqs. 12-14) that are finite and still describe the
 //    sigma points -- the mean weights sum to 1 and the spread gamma^2 * 2 Wi is 1, for the

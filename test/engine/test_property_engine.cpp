@@ -1,4 +1,4 @@
-// Property tests of FusionEngine (issue 13), on random cases from a seeded generator (property.hpp):
+// Property tests of FusionEngine, on random cases from a seeded generator (property.hpp):
 //   - NavState is finite for any sequence of accepted samples: random voyages written as NMEA
 //     (sentence_writer.hpp) and decoded (SampleDecoder), so every sample is one the decoder
 //     accepts, with outliers, no-fix and low-quality fixes, wild IMU readings, time going back,
@@ -20,8 +20,8 @@
 #include <string>
 
 #include "support/property.hpp"
-#include "usv_fusion/engine.hpp"
 #include "usv_fusion/core/geodesy.hpp"
+#include "usv_fusion/engine.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/nmea/sentence_writer.hpp"
 

@@ -8,9 +8,9 @@
 
 #include "filter/test_ukf_util.hpp"
 #include "usv_fusion/filter/ekf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;

@@ -1,14 +1,16 @@
 #pragma once
 // The typed suite behind test_perf_equivalence.cpp (the paper's and the bias model) and
-// test_perf_equivalence_gps_error.cpp (the 10-state model), one program per model group so that
-// each compiles in a part of the time. Proof that the speed work on the UKF is an exact refactor (issue 13): the filter as it was before
-// (ref::OldUkf, the previous filter/ukf.hpp verbatim but renamed, with the previous Eigen-LLT check)
-// against today's Ukf at covariance_interval 1, over long random predict/update chains on all three
-// models, to ~1e-12 relative; the fixed-size Cholesky's verdicts (ok / not PD / non-finite) against
-// the old check for NaN/inf anywhere; the pair-wise sigma propagation against f per point (headings
-// at +-pi, no IMU); and the covariance interval N > 1: reading P changes nothing, a linear model gives
-// the N single predicts exactly, a fault returns to the last factorisation, and an update carried
-// between factorisations is the update of the formed covariance.
+// test_perf_equivalence_gps_error.cpp (the 10-state model): one program per model group, so that
+// each compiles in a part of the time.
+// Proof that the fast UKF is an exact refactor of the textbook algorithm. ref::TextbookUkf is the
+// UKF of eqs. 6-24 as written: sigma points drawn from a factorised P at every predict and update,
+// P formed after every step and checked by Eigen's LLT (with the marginalised predict of a linear
+// tail). Against it, Ukf at covariance_interval 1 over long random predict/update chains on all
+// three models, to ~1e-12 relative; the fixed-size Cholesky's verdicts (ok / not PD / non-finite)
+// against the textbook check for NaN/inf anywhere; the pair-wise sigma propagation against f per
+// point (headings at +-pi, no IMU); and the covariance interval N > 1: reading P changes nothing, a
+// linear model gives the N single predicts exactly, a fault returns to the last factorisation, and
+// an update carried between factorisations is the update of the formed covariance.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -26,8 +28,8 @@
 namespace ref {
 using namespace usv_fusion;
 
-/// The check before this work: symmetrise, allFinite, Eigen's LLT, L finite with a positive diagonal.
-template <class Vec, class Mat> inline FilterStatus old_check_state(const Vec& x, Mat& P, Mat& L) {
+/// The textbook check: symmetrise, allFinite, Eigen's LLT, L finite with a positive diagonal.
+template <class Vec, class Mat> inline FilterStatus textbook_check_state(const Vec& x, Mat& P, Mat& L) {
   usv_fusion::detail::symmetrise(P);
   if (!x.allFinite() || !P.allFinite()) return FilterStatus::fault_non_finite;
   Eigen::LLT<Mat> llt(P);
@@ -36,8 +38,8 @@ template <class Vec, class Mat> inline FilterStatus old_check_state(const Vec& x
   return L.allFinite() && (L.diagonal().array() > 0).all() ? FilterStatus::ok : FilterStatus::fault_not_pd;
 }
 
-// ---- the previous filter/ukf.hpp class, verbatim apart from its name and qualified names ----
-template <class Model> class OldUkf {
+// ---- the textbook UKF: what filter/ukf.hpp computes, step by step as the paper writes it ----
+template <class Model> class TextbookUkf {
  public:
   using Scalar = typename Model::Scalar;
   static constexpr int kN = Model::kStateDim;
@@ -53,7 +55,7 @@ template <class Model> class OldUkf {
   using HeadWeights = MerweWeights<Scalar, kHead>;
 
   /// Throws std::invalid_argument for invalid parameters (see MerweWeights::make).
-  explicit OldUkf(Params params = {})
+  explicit TextbookUkf(Params params = {})
       : params_(params), w_(Weights::make(params)), wh_(HeadWeights::make(params)) {
     x_.setZero();
     P_.setIdentity();
@@ -65,7 +67,7 @@ template <class Model> class OldUkf {
   FilterStatus reset(const State& x, const StateCov& P) {
     x_ = x;
     P_ = P;
-    const FilterStatus st = old_check_state(x_, P_, L_);
+    const FilterStatus st = textbook_check_state(x_, P_, L_);
     factor_ok_ = st == FilterStatus::ok;
     return st;
   }
@@ -221,7 +223,7 @@ template <class Model> class OldUkf {
   // Store (m, P) if P is finite and SPD after symmetrisation; keep its factor for the next step.
   FilterStatus commit(const State& m, StateCov P) {
     StateCov L;
-    if (const FilterStatus st = old_check_state(m, P, L); st != FilterStatus::ok) return st;
+    if (const FilterStatus st = textbook_check_state(m, P, L); st != FilterStatus::ok) return st;
     x_ = m;
     P_ = P;
     L_ = L;
@@ -318,23 +320,23 @@ template <class M> class PerfEquivalence : public ::testing::Test {};
 TYPED_TEST_SUITE_P(PerfEquivalence);
 
 // The refactored predict (one fixed-size covariance product, one sin/cos per sigma pair, the
-// Cholesky as the PD check, Q cached by the engine) equals the old one along 3000-step chains.
-TYPED_TEST_P(PerfEquivalence, PredictAndUpdateChainsEqualTheOldFilter) {
+// Cholesky as the PD check, Q cached by the engine) equals the textbook one along 3000-step chains.
+TYPED_TEST_P(PerfEquivalence, PredictAndUpdateChainsEqualTheTextbookFilter) {
   using M = TypeParam;
   for (unsigned seed = 1; seed <= 3; ++seed) {
-    ref::OldUkf<M> old;
+    ref::TextbookUkf<M> textbook;
     Ukf<M> now;
-    ASSERT_EQ(old.reset(start_state<M>(), start_cov<M>()), FilterStatus::ok);
+    ASSERT_EQ(textbook.reset(start_state<M>(), start_cov<M>()), FilterStatus::ok);
     ASSERT_EQ(now.reset(start_state<M>(), start_cov<M>()), FilterStatus::ok);
     double worst_x = 0, worst_p = 0;
     for (const Step& s : chain(seed, 3000)) {
       const auto Q = M::process_noise(s.dt, noise());
-      ASSERT_EQ(old.predict(s.dt, s.u, Q), FilterStatus::ok);
+      ASSERT_EQ(textbook.predict(s.dt, s.u, Q), FilterStatus::ok);
       ASSERT_EQ(now.predict(s.dt, s.u, Q), FilterStatus::ok);
-      apply_update<M>(old, s);
+      apply_update<M>(textbook, s);
       apply_update<M>(now, s);
-      worst_x = std::max(worst_x, rel_diff(now.state(), old.state()));
-      worst_p = std::max(worst_p, rel_diff(now.covariance(), old.covariance()));
+      worst_x = std::max(worst_x, rel_diff(now.state(), textbook.state()));
+      worst_p = std::max(worst_p, rel_diff(now.covariance(), textbook.covariance()));
     }
     // ~1e-13 typically; rounding differences compound over 3000 steps with 360 updates
     EXPECT_LT(worst_x, 1e-11) << "seed " << seed;
@@ -427,6 +429,6 @@ TYPED_TEST_P(PerfEquivalence, SigmaPairsEqualFPerPoint) {
           << "trial " << trial << " point " << i;
   }
 }
-REGISTER_TYPED_TEST_SUITE_P(PerfEquivalence, PredictAndUpdateChainsEqualTheOldFilter, CarriedUpdateIsTheUpdateOfTheFormedCovariance, SigmaPairsEqualFPerPoint);
+REGISTER_TYPED_TEST_SUITE_P(PerfEquivalence, PredictAndUpdateChainsEqualTheTextbookFilter, CarriedUpdateIsTheUpdateOfTheFormedCovariance, SigmaPairsEqualFPerPoint);
 
 }  // namespace

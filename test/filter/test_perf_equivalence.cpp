@@ -1,11 +1,12 @@
-// Proof that the speed work on the UKF is an exact refactor (issue 13): the filter as it was before
-// (ref::OldUkf, the previous filter/ukf.hpp verbatim but renamed, with the previous Eigen-LLT check)
-// against today's Ukf at covariance_interval 1, over long random predict/update chains on all three
-// models, to ~1e-12 relative; the fixed-size Cholesky's verdicts (ok / not PD / non-finite) against
-// the old check for NaN/inf anywhere; the pair-wise sigma propagation against f per point (headings
-// at +-pi, no IMU); and the covariance interval N > 1: reading P changes nothing, a linear model gives
-// the N single predicts exactly, a fault returns to the last factorisation, and an update carried
-// between factorisations is the update of the formed covariance.
+// Proof that the fast UKF is an exact refactor of the textbook algorithm. ref::TextbookUkf is the
+// UKF of eqs. 6-24 as written: sigma points drawn from a factorised P at every predict and update,
+// P formed after every step and checked by Eigen's LLT (with the marginalised predict of a linear
+// tail). Against it, Ukf at covariance_interval 1 over long random predict/update chains on all
+// three models, to ~1e-12 relative; the fixed-size Cholesky's verdicts (ok / not PD / non-finite)
+// against the textbook check for NaN/inf anywhere; the pair-wise sigma propagation against f per
+// point (headings at +-pi, no IMU); and the covariance interval N > 1: reading P changes nothing, a
+// linear model gives the N single predicts exactly, a fault returns to the last factorisation, and
+// an update carried between factorisations is the update of the formed covariance.
 #include "filter/perf_equivalence_suite.hpp"
 
 namespace {
@@ -30,7 +31,7 @@ TEST(PerfEquivalenceCheck, SmallAngleCosSinIsStd) {
   EXPECT_TRUE(std::isnan(c) && std::isnan(s));
 }
 
-// The fixed-size Cholesky gives Eigen's factor and the old check's verdicts: NaN or inf anywhere in
+// The fixed-size Cholesky gives Eigen's factor and the textbook check's verdicts: NaN or inf anywhere in
 // P (either triangle, the diagonal), x non-finite, not PD, on the edge.
 TEST(PerfEquivalenceCheck, CholeskyVerdictsEqualTheOldCheck) {
   using Mat = Eigen::Matrix<double, 10, 10>;
@@ -54,7 +55,7 @@ TEST(PerfEquivalenceCheck, CholeskyVerdictsEqualTheOldCheck) {
       default: break;
     }
     Mat P_old = P, P_new = P, L_old = Mat::Zero(), L_new = Mat::Zero();
-    const FilterStatus s_old = ref::old_check_state(x, P_old, L_old);
+    const FilterStatus s_old = ref::textbook_check_state(x, P_old, L_old);
     const FilterStatus s_new = detail::check_state(x, P_new, L_new);
     ASSERT_EQ(s_new, s_old) << "trial " << trial;
     ++counts[static_cast<int>(s_new)];

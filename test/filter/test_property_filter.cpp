@@ -1,4 +1,4 @@
-// Property test of the UKF (issue 13): under any sequence of valid inputs -- random initial state
+// Property test of the UKF: under any sequence of valid inputs -- random initial state
 // and SPD covariance, random time steps, IMU inputs and process noise, GPS position, compass and
 // GPS velocity updates with random R, through the linear fast path and the sigma-point path --
 // every step succeeds and P stays symmetric positive definite, with a finite state. For the

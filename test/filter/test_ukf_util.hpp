@@ -3,10 +3,10 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "support/spd.hpp"
 #include "usv_fusion/core/angles.hpp"
 #include "usv_fusion/filter/status.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "support/spd.hpp"
 
 namespace usv_fusion::test {
 

@@ -13,9 +13,9 @@
 #include <stdexcept>
 
 #include "filter/test_ukf_util.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/filter/ukf.hpp"
 
 namespace {
 using namespace usv_fusion;
@@ -71,7 +71,7 @@ TYPED_TEST_P(UkfTyped, PredictIsExactForLinearMotion) {
   EXPECT_LT((f.state() - Model::f(x0, typename Model::Input{}, dt)).cwiseAbs().maxCoeff(), tol<S>() * 200);
 }
 
-// DESIGN.md: a linear measurement may take an exact fast path; prove it equal.
+// A linear measurement takes an exact fast path (docs/design.md, The filter's numerics): prove it equal.
 template <class Meas, typename S>
 void expect_fast_path_equals_sigma_path(const typename Meas::Vector& z, const typename Meas::Cov& R,
                                         const typename UsvModel<S>::State& x, const typename UsvModel<S>::StateCov& P) {
@@ -128,7 +128,7 @@ TYPED_TEST_P(UkfTyped, LinearFastPathEqualsSigmaPointPath) {
   }
 }
 
-// DESIGN.md, Numerics: sigma points straddling +-180 deg must average to ~180 deg, not 0.
+// docs/design.md, The filter's numerics: sigma points straddling +-180 deg must average to ~180 deg, not 0.
 TYPED_TEST_P(UkfTyped, HeadingMeanAcrossTheWrap) {
   using S = TypeParam;
   using Model = UsvModel<S>;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Seed corpora for the fuzz targets (issue 13), from what the project reads for real:
+"""Seed corpora for the fuzz targets, from what the project reads for real:
 ../shared/data/nmea/ (each capture whole, and each line alone), test/data/input/, the checked-in
 seeds/ and regressions/, and config/usv_fusion.yaml (whole, and each section alone).
 

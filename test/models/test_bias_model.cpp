@@ -6,9 +6,9 @@
 #include <Eigen/Cholesky>
 
 #include "usv_fusion/filter/ekf.hpp"
+#include "usv_fusion/filter/ukf.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
-#include "usv_fusion/filter/ukf.hpp"
 
 using namespace usv_fusion;
 

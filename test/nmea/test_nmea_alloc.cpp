@@ -42,7 +42,7 @@ std::string mixed_stream() {
       "$GPGGA,030130$GPGLL,2638.1728,N,08011.3893,W,030131.000,A,A*41",
       ",1.7,-30.40,M,-13.9,M,,*7D",
       "$GPGGA,|19322|1.00,|2037.|72792,N,08704.08478,W,1,04,1.7,-30.40,M,-13.9,M,,*7D",
-      // issue 7/8/10 paths: extra GSA value, dropped informative field, bad coordinate, mode E
+      // the rarer paths: extra GSA value, dropped informative field, bad coordinate, mode E
       "$GPGSA,A,3,25,32,,,,,,,,,,,5.1,1.3,4.9,3.3*3D",
       "$GPRMC,212607.891,V,,,,,,,181207,0,N*5C",
       "$GPGGA,000012.00,8960.0000,N,00000.0000,E,0,00,99.9,,M,,M,,*60",

@@ -277,7 +277,6 @@ TEST(Decoder, UnsupportedButValidIsCounted) {
 
 TEST(Decoder, BadFieldNeverYieldsAValue) {
   // Required fields that are malformed or out of range reject the sentence, by name.
-  // (Coordinates were bad_field before bad_coordinate existed: issue 7.)
   SampleDecoder d;
   const struct {
     const char* body;
@@ -389,7 +388,7 @@ TEST(Decoder, MutatedSentencesNeverCrashOrLeakValues) {
   EXPECT_GT(d.counters().rejected_of(Error::bad_field), 1000u);
 }
 
-// --- issue 7: sentences real receivers send ---
+// --- sentences real receivers send ---
 
 TEST(Decoder, GsaWithAReceiversExtraValueAfterVdopIsAcceptedAndCounted) {
   SampleDecoder d;
@@ -530,7 +529,7 @@ TEST(Decoder, CoordinateSentBeforeAFixIsANamedRejectionNeverZeroZero) {
   EXPECT_NEAR(get<GpsFix>(r).lon_deg, -(179.0 + 59.9999 / 60.0), 1e-12);
 }
 
-// --- issue 8: fixes the receiver only estimated; RMC field-count forms ---
+// --- fixes the receiver only estimated; RMC field-count forms ---
 
 TEST(Decoder, FaaModeSetsQualityAndOnlyMeasuredModesAreValid) {
   const struct {
@@ -631,7 +630,7 @@ TEST(Decoder, RmcFieldCountDecidesModeVersusVariation) {
   }
 }
 
-// --- issue 10: field ranges at the parser ---
+// --- field ranges at the parser ---
 
 TEST(Decoder, FieldRangesRejectAbsurdValuesByName) {
   SampleDecoder d;
@@ -682,7 +681,7 @@ TEST(Decoder, FieldRangesRejectAbsurdValuesByName) {
   EXPECT_DOUBLE_EQ(*std::get<GgaMessage>(m).geoid_sep_m, -199.9);
 }
 
-// --- issue 8: one dispatch serves parse_message and the decoder ---
+// --- one dispatch serves parse_message and the decoder ---
 
 TEST(Decoder, OneDispatchDecoderEqualsParseMessageThenToSamples) {
   const std::string lines[] = {

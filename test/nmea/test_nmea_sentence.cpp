@@ -229,7 +229,7 @@ TEST(Fields, LatLonUtcEastPositive) {
   EXPECT_NEAR(*v, -93.750558640833, 1e-12);
   EXPECT_EQ(opt_lat_lon("", "", true, v), Error::none);
   EXPECT_FALSE(v);
-  // every defect of a coordinate is bad_coordinate (bad_field before issue 7)
+  // every defect of a coordinate is bad_coordinate, not bad_field
   EXPECT_EQ(opt_lat_lon("4134.4", "", true, v), Error::bad_coordinate);
   EXPECT_FALSE(v);
   EXPECT_EQ(opt_lat_lon("4134.4", "E", true, v), Error::bad_coordinate);

@@ -1,4 +1,4 @@
-// Property tests of the NMEA layer (issue 13), on random cases from a seeded generator (property.hpp):
+// Property tests of the NMEA layer, on random cases from a seeded generator (property.hpp):
 //   - every sentence sentence_writer.hpp composes parses back (parse_sentence + parse_message and
 //     SampleDecoder) to the values written, within the rounding of the digits written;
 //   - any byte split of a valid stream frames the same sentences, the ones written, in order,

@@ -1,4 +1,4 @@
-// io/ headers (issue 10, items 2, 6, 10): OutputFile replaces a file whole or not at all and
+// program/ headers: OutputFile replaces a file whole or not at all and
 // names the path and reason of every failure; same_regular_file sees through symlinks and hard
 // links; run_program passes arguments without a shell.
 #include <gtest/gtest.h>

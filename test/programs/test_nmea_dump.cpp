@@ -96,7 +96,7 @@ TEST(NmeaDump, Contract) {
   EXPECT_NE(r.lines[1].find(R"({"line":4,"ok":true,"talker":"GP","type":"GGA","utc_s":48500.6,"lat":41.5749702048)"), std::string::npos) << r.lines[1];
   EXPECT_NE(r.lines[1].find(R"(,"lon":-93.7505586408)"), std::string::npos) << r.lines[1];
   EXPECT_NE(r.lines[1].find(R"(,"fix_quality":2,"num_sats":9,"hdop":1,"alt_m":278.02})"), std::string::npos) << r.lines[1];
-  // a sentence that fails validation still shows its talker and type (issue 7)
+  // a sentence that fails validation still shows its talker and type
   EXPECT_EQ(r.lines[2], R"({"line":5,"ok":false,"error":"checksum","talker":"HE","type":"HDT"})");
   EXPECT_EQ(r.lines[3], R"({"line":6,"ok":false,"error":"no_checksum","talker":"HE","type":"HDT"})");
   EXPECT_EQ(r.lines[4], R"({"line":7,"ok":false,"error":"unsupported","talker":"GP","type":"GSV"})");

@@ -1,7 +1,7 @@
 // Issue 4: the paper's Section V as a regression test. A reduced Monte Carlo (10 seeds) of both
 // scenarios must keep fused position and heading RMSE at most 50 % of raw; simulate_scenarios
 // writes the contracted folder (summary.json keys, CSVs), Section V on paper_conditions() and
-// issue 9's at-sea criteria (summary.json "at_sea") on the embedded defaults.
+// the at-sea criteria (summary.json "at_sea") on the embedded defaults.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -91,7 +91,7 @@ TEST(SectionV, SimulateScenariosWritesTheContractedFolder) {
   }
   std::ifstream md(out / "summary.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("# At sea (issue 9)"), std::string::npos);
+  EXPECT_NE(text.find("# At sea: the five criteria"), std::string::npos);
   EXPECT_NE(text.find("1. fused position RMSE <= RMS of the GPS error's correlated part"), std::string::npos);
   fs::remove_all(out);
 }

@@ -1,4 +1,4 @@
-// Regression inputs of issues 7, 8 and 10 (test/data/input/, described in its README.md): every
+// Regression inputs of real receivers and bad input (test/data/input/, described in its README.md): every
 // line's outcome, through LogReader + SampleDecoder as fuse_log reads a file, and the same
 // bytes through LineFramer as a serial reader would, with every line accounted for.
 #include <gtest/gtest.h>

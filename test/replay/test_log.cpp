@@ -81,7 +81,7 @@ TEST(LogReader, MalformedLinesAreReturnedWithAnError) {
   EXPECT_EQ(lines[1].error, LogError::no_source);
   EXPECT_EQ(lines[2].error, LogError::no_sentence);
   EXPECT_EQ(lines[3].error, LogError::no_sentence);
-  EXPECT_EQ(lines[4].error, LogError::bad_time);  // "inf": was a raw line, then `framing` (issue 10)
+  EXPECT_EQ(lines[4].error, LogError::bad_time);  // "inf": a bad time, not a raw line or a framing error
   EXPECT_FALSE(lines[4].t);
   EXPECT_TRUE(lines[5].ok());
   EXPECT_DOUBLE_EQ(*lines[5].t, -1.5);

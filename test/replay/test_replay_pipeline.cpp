@@ -16,11 +16,11 @@
 
 #include "support/require_input.hpp"
 #include "usv_fusion/engine.hpp"
-#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/output/csv.hpp"
 #include "usv_fusion/output/summary.hpp"
-#include "usv_fusion/replay/replay.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/replay/pipeline.hpp"
+#include "usv_fusion/replay/replay.hpp"
 #include "usv_fusion/sim/scenarios.hpp"
 #include "usv_fusion/sim/simulator.hpp"
 

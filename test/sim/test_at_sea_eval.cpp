@@ -1,4 +1,4 @@
-// The at-sea evaluation (eval/at_sea.hpp, eval/scenario_run.hpp) measures what issue 9 asks:
+// The at-sea evaluation (eval/at_sea.hpp, eval/scenario_run.hpp) measures the at-sea criteria:
 // the floor is the RMS of the GPS error's correlated part over the fixes actually sent; raw
 // fixes are scored at their epoch (not their late receive time); headings against the hull, not
 // the course; the five criteria decide as written; results do not depend on the thread count;

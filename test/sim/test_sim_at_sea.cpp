@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "usv_fusion/eval/scenario_run.hpp"
 #include "usv_fusion/core/frames.hpp"
+#include "usv_fusion/eval/scenario_run.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
 #include "usv_fusion/sim/at_sea.hpp"
 #include "usv_fusion/sim/simulator.hpp"
@@ -499,7 +499,7 @@ TEST(SimAtSea, VnymrRoundTripsThroughTheDecoder) {
   // Noise-free VN-100 on a rolling, pitching, heaving, crabbing, heeling hull with lever arms:
   // the decoder's orientation is the truth's attitude (magnetic yaw, as VNYMR sends it), and the
   // decoded FLU specific force, rotated to ENU with the true attitude, plus gravity, is the IMU
-  // point's true acceleration (DESIGN.md's 3-D eq. 1). The writer is the decoder's exact inverse.
+  // point's true acceleration (the 3-D eq. 1 of docs/design.md, Attitude at sea). The writer is the decoder's exact inverse.
   const Scenario sc = scenario2();
   const SimConfig c = at_sea_config(13, AtSeaEffects::every());
   ImuParams p = c.imu;

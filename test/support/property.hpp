@@ -1,5 +1,5 @@
 #pragma once
-// Property tests with a seeded generator (issue 13): for_all() runs a property on many random
+// Property tests with a seeded generator: for_all() runs a property on many random
 // cases, each with its own seed, and on the first failing case names the seed that reproduces it:
 //     USV_PROPERTY_SEED=<seed> USV_PROPERTY_CASES=1 build/test/test_property_xxx --gtest_filter=...
 // USV_PROPERTY_CASES=N runs N cases instead of the test's default (a long run: 100000).

@@ -1,5 +1,5 @@
 #pragma once
-// Angle conventions (DESIGN.md, Conventions), in one place.
+// Angle conventions (docs/design.md, Headings), in one place.
 //   State heading (yaw): ENU, radians, counter-clockwise from East, in (-pi, pi].
 //   Compass / NMEA heading: degrees, clockwise from true North, in [0, 360).
 #include <cmath>
@@ -39,9 +39,26 @@ template <typename T> inline T yaw_to_heading_deg(T yaw) {
 }
 
 /// Magnetic to true heading: true = magnetic + deviation + variation, East positive
-/// (degrees). The one function that does this (DESIGN.md).
+/// (degrees). The one function that does this (docs/design.md, Headings).
 template <typename T> inline T magnetic_to_true_deg(T magnetic_deg, T deviation_deg, T variation_deg) {
   return wrap_360(magnetic_deg + deviation_deg + variation_deg);
+}
+
+/// cos and sin of an angle, by Taylor series when it is small (|a| <= 0.5 rad: to the a^16 / a^15
+/// terms, whose remainder is below 1e-19), else std::cos/sin. The sigma pairs' heading offsets and
+/// an IMU batch's turn are usually a few degrees, where this is several times cheaper.
+template <typename Scalar> inline void small_angle_cos_sin(Scalar a, Scalar& c, Scalar& s) {
+  if (!(std::abs(a) <= Scalar(0.5))) {
+    c = std::cos(a);
+    s = std::sin(a);
+    return;
+  }
+  const Scalar a2 = a * a;
+  s = a + a * a2 * (Scalar(-1.0 / 6) + a2 * (Scalar(1.0 / 120) + a2 * (Scalar(-1.0 / 5040) + a2 * (Scalar(1.0 / 362880) +
+      a2 * (Scalar(-1.0 / 39916800) + a2 * (Scalar(1.0 / 6227020800.0) + a2 * Scalar(-1.0 / 1307674368000.0)))))));
+  c = Scalar(1) + a2 * (Scalar(-0.5) + a2 * (Scalar(1.0 / 24) + a2 * (Scalar(-1.0 / 720) + a2 * (Scalar(1.0 / 40320) +
+      a2 * (Scalar(-1.0 / 3628800) + a2 * (Scalar(1.0 / 479001600) + a2 * (Scalar(-1.0 / 87178291200.0) +
+      a2 * Scalar(1.0 / 20922789888000.0))))))));
 }
 
 }  // namespace usv_fusion

@@ -1,5 +1,5 @@
 #pragma once
-// Chi-square quantiles for the innovation gate (DESIGN.md, Reliability rules).
+// Chi-square quantiles for the innovation gate (docs/design.md, Reliability rules).
 // Computed once at configuration time, never in the hot path.
 #include <cmath>
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-// Frame conversions at the device boundary, in one place (DESIGN.md, Conventions):
+// Frame conversions at the device boundary, in one place (docs/design.md, Frames):
 //   body FRD (VectorNav)  -> body FLU (REP-103):  x stays, y and z change sign
 //   NED                   -> ENU:                  swap x/y, negate z
 //   VNYMR attitude (yaw, pitch, roll; 3-2-1 Euler of FRD in NED) -> rotation FLU -> ENU

@@ -1,6 +1,6 @@
 #pragma once
 // WGS-84 geodesy: geodetic <-> ECEF and a local East-North-Up tangent plane about a datum
-// (the paper's navigation frame, Fig. 3; DESIGN.md Conventions). Double precision, no
+// (the paper's navigation frame, Fig. 3; docs/design.md, Frames). Double precision, no
 // allocation. Checked against GeographicLib::LocalCartesian in test/test_geodesy.cpp.
 #include <Eigen/Core>
 #include <cmath>
@@ -134,9 +134,9 @@ class LocalTangentPlane {
   /// `en` to ~1e-9 m, the rounding of the ECEF coordinates. Newton's method on (lat, lon), whose
   /// Jacobian is exact: d(ECEF)/d(lat) = (M + h0) times the local north, d(ECEF)/d(lon) =
   /// (N + h0) cos(lat) times the local east (M, N: the radii of curvature). From the plane's
-  /// first-order map it takes one or two steps within 20 km, each one sin/cos of lat and of lon;
-  /// from_en_along_up's search cost about 8 atan2 (a quarter of fuse_log's output rows). Within
-  /// about 60 km of a pole, where lon is ill-conditioned, and should a step not converge: that search.
+  /// first-order map it takes one or two steps within 20 km, each one sin/cos of lat and of lon,
+  /// where from_en_along_up's search takes several atan2 (BENCHMARKS.md has the cost). Within about
+  /// 60 km of a pole, where lon is ill-conditioned, and should a step not converge: that search.
   LatLon from_en(const Eigen::Vector2d& en) const {
     if (near_pole_) return from_en_along_up(en);
     double lat = deg2rad(lat0_) + en.y() * lat_per_north_, lon = deg2rad(lon0_) + en.x() * lon_per_east_;

@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "usv_fusion/models/state_layout.hpp"
+
 namespace usv_fusion {
 
 /// Status flags of a NavState (bit set).
@@ -16,8 +18,8 @@ enum NavFlags : std::uint32_t {
   kNavStale = 1u << 6,         // state_at past timing.max_horizon_s: not predicted; values are the last state's
 };
 
-/// The covariance of [px, py, vx, vy, theta], the first five states of every model.
-using NavCovariance = Eigen::Matrix<double, 5, 5>;
+/// The covariance of the nav block [px, py, vx, vy, theta] (NavLayout), the first states of every model.
+using NavCovariance = Eigen::Matrix<double, NavLayout::kNavDim, NavLayout::kNavDim>;
 
 struct NavState {
   double t = 0.0;               // engine time (receive time base) [s]
@@ -28,7 +30,7 @@ struct NavState {
   double yaw_rad = 0.0;                  // ENU yaw, CCW from East, (-pi, pi]
   double heading_deg = 0.0;              // true heading, clockwise from North, [0, 360)
   double std_east_m = 0.0, std_north_m = 0.0, std_ve_mps = 0.0, std_vn_mps = 0.0, std_heading_deg = 0.0;
-  NavCovariance covariance = NavCovariance::Zero();  // of [px, py, vx, vy, theta]
+  NavCovariance covariance = NavCovariance::Zero();  // of the nav block, indexed by NavLayout::PX ...
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0;
   Eigen::Vector2d accel_bias_mps2 = Eigen::Vector2d::Zero();  // estimated IMU biases (FLU), zero when
   double yaw_rate_bias_rps = 0.0;                              // the engine's model has none

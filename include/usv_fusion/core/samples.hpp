@@ -1,6 +1,6 @@
 #pragma once
 // Typed sensor samples: what the input layer (nmea/, log.hpp) hands to FusionEngine.
-// SI units and REP-103 frames (DESIGN.md, Conventions); t is the receive time in seconds
+// SI units and REP-103 frames (docs/design.md, Frames); t is the receive time in seconds
 // on one monotonic time base. An absent field is std::nullopt, never zero.
 #include <Eigen/Core>
 #include <Eigen/Geometry>

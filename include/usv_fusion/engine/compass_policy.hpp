@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/core/samples.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 
 namespace usv_fusion {
 

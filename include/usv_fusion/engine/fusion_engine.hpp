@@ -1,6 +1,6 @@
 #pragma once
-// BasicFusionEngine: typed sensor samples in (receive-time order), NavState out (DESIGN.md data
-// flow). An orchestrator of parts that each own one policy:
+// BasicFusionEngine: typed sensor samples in (receive-time order), NavState out (the data flow of
+// docs/design.md). An orchestrator of parts that each own one policy:
 //   TimeBase         the decision per sample's time (apply, drop, confirmed jump, gap, new base)
 //   Propagator       IMU hold and its timeout, Q, sub-steps (eqs. 6-11)
 //   ImuBatch         consecutive IMU intervals as one input: one predict per imu.batch_s
@@ -8,12 +8,14 @@
 //   GpsPolicy        usability, R, GST, epochs, plausibility of fixes and velocities
 //   CompassPolicy    one heading type per compass, the magnetic variation in force
 //   Initialiser      confirmed fixes + heading -> initial state and covariance
-//   GatedChannel<M>  the gate, the run of rejections and the reset, per measurement (eq. 5 rows)
+//   AidSource<M>     one aiding source: its GatedChannel<M> (the gate, the run of rejections and the
+//                    reset, eq. 5 rows), its outcomes, counters and last use
 //   MeasurementTime  when a GPS sentence was measured (latency, UTC epochs)
 //   History          the recent past: a late measurement is fused at the time it was measured
 //   NavStateBuilder  the output state and its flags
 // Every push() ends in exactly one SampleOutcome, counted in one place. No heap allocation after
 // construction.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -24,6 +26,10 @@
 #include <variant>
 
 #include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/core/geodesy.hpp"
+#include "usv_fusion/core/nav_state.hpp"
+#include "usv_fusion/core/samples.hpp"
+#include "usv_fusion/engine/aid_source.hpp"
 #include "usv_fusion/engine/compass_policy.hpp"
 #include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/engine/config/validation.hpp"
@@ -39,13 +45,10 @@
 #include "usv_fusion/engine/propagator.hpp"
 #include "usv_fusion/engine/time_base.hpp"
 #include "usv_fusion/filter/ukf.hpp"
-#include "usv_fusion/core/geodesy.hpp"
 #include "usv_fusion/models/measurements.hpp"
 #include "usv_fusion/models/usv_bias_model.hpp"
 #include "usv_fusion/models/usv_gps_error_model.hpp"
 #include "usv_fusion/models/usv_model.hpp"
-#include "usv_fusion/core/nav_state.hpp"
-#include "usv_fusion/core/samples.hpp"
 
 namespace usv_fusion {
 
@@ -63,11 +66,13 @@ template <class Filter> Filter make_filter(const EngineConfig& c) {
 }
 template <class Filter, class = void> struct has_covariance_block : std::false_type {};
 template <class Filter>
-struct has_covariance_block<Filter, std::void_t<decltype(std::declval<const Filter&>().template covariance_block<5>())>>
+struct has_covariance_block<
+    Filter, std::void_t<decltype(std::declval<const Filter&>().template covariance_block<NavLayout::kNavDim>())>>
     : std::true_type {};
 }  // namespace detail
 
-/// Filter: Ukf<M> or Ekf<M> with M = UsvBiasModel<double> (the product) or the paper's UsvModel<double>.
+/// Filter: Ukf<M> or Ekf<M> with M one of the models: UsvGpsErrorModel<double> (the product's,
+/// FusionEngine), UsvBiasModel<double>, or the paper's UsvModel<double> (PaperFusionEngine).
 template <class Filter> class BasicFusionEngine {
  public:
   using Model = typename detail::filter_model<Filter>::type;
@@ -110,10 +115,6 @@ template <class Filter> class BasicFusionEngine {
   NavState state_at(double t) const;
 
  private:
-  using PositionChannel = GatedChannel<GpsPositionOf<Model>>;   // a fix with the receiver's correlated error
-  using RtkPositionChannel = GatedChannel<GpsPosition<double, Model>>;  // RTK: carrier phase, not that error
-  using VelocityChannel = GatedChannel<GpsVelocityEnu<double, Model>>;
-  using HeadingChannel = GatedChannel<CompassYaw<double, Model>>;
   using Past = History<Filter, Model>;
   using Kind = typename Past::Kind;
 
@@ -209,15 +210,15 @@ template <class Filter> class BasicFusionEngine {
     const Eigen::Vector2d z = plane_->to_en(s.lat_deg, s.lon_deg);
     if (gps_.implausible(s.t, z, sd)) return SampleOutcome::gps_implausible;
     const Eigen::Matrix2d R = sd.cwiseAbs2().asDiagonal();
-    const double used_before = last_gps_used_t_, t_meas = measurement_time_.of(s.t, s.utc_s);
+    const double t_meas = measurement_time_.of(s.t, s.utc_s);
+    auto fuse = [&](auto& source) {
+      const double used_before = source.last_used_t;
+      const SampleOutcome o = measure(source, t_meas, z, R);
+      if (source.last_used_t != used_before) gps_.note_position(s.t, z, sd);
+      return o;
+    };
     const bool rtk = s.quality == FixQuality::rtk_fixed || s.quality == FixQuality::rtk_float;
-    const SampleOutcome o =
-        rtk ? measure(rtk_channel_, Kind::rtk_position, t_meas, z, R, last_gps_used_t_, SampleOutcome::gps_used,
-                      SampleOutcome::gps_gated, counters_.gps_resets)
-            : measure(gps_channel_, Kind::position, t_meas, z, R, last_gps_used_t_, SampleOutcome::gps_used,
-                      SampleOutcome::gps_gated, counters_.gps_resets);
-    if (last_gps_used_t_ != used_before) gps_.note_position(s.t, z, sd);
-    return o;
+    return rtk ? fuse(rtk_source_) : fuse(fix_source_);
   }
 
   SampleOutcome handle(const GpsVelocity& s) {
@@ -237,9 +238,7 @@ template <class Filter> class BasicFusionEngine {
     }
     if (!cfg_.gps.use_velocity) return SampleOutcome::velocity_unusable;
     const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * (gps_.velocity_std() * gps_.velocity_std());
-    double unused_t = 0.0;
-    return measure(vel_channel_, Kind::velocity, measurement_time_.of(s.t, s.utc_s), z, R, unused_t,
-                   SampleOutcome::velocity_used, SampleOutcome::velocity_gated, counters_.velocity_resets);
+    return measure(velocity_source_, measurement_time_.of(s.t, s.utc_s), z, R);
   }
 
   SampleOutcome handle(const CompassHeading& s) {
@@ -256,8 +255,7 @@ template <class Filter> class BasicFusionEngine {
       return SampleOutcome::waiting_for_init;
     }
     const Eigen::Matrix<double, 1, 1> R(sd * sd);
-    return measure(heading_channel_, Kind::heading, time(), z, R, last_compass_used_t_, SampleOutcome::compass_used,
-                   SampleOutcome::compass_gated, counters_.compass_resets);
+    return measure(heading_source_, time(), z, R);
   }
 
   /// Moves the engine to time t as TimeBase decides; the outcome that drops the sample, or nullopt.
@@ -293,17 +291,18 @@ template <class Filter> class BasicFusionEngine {
     return std::nullopt;
   }
 
-  /// One gated update through its channel, at the measurement time t_meas: now, or, when that is
-  /// in the past and the history reaches it, at t_meas by re-propagation (History). The sample's outcome.
-  template <class Channel, class Vec, class Cov>
-  SampleOutcome measure(Channel& ch, Kind kind, double t_meas, const Vec& z, const Cov& R, double& last_used_t,
-                        SampleOutcome used, SampleOutcome gated, std::uint64_t& resets) {
-    SampleOutcome outcome = gated;
+  /// One gated update of an aiding source, at the measurement time t_meas: now, or, when that is in
+  /// the past and the history reaches it, at t_meas by re-propagation (History). The sample's outcome.
+  template <class Meas>
+  SampleOutcome measure(AidSource<Meas>& source, double t_meas, const typename Meas::Vector& z,
+                        const typename Meas::Cov& R) {
+    SampleOutcome outcome = source.gated;
     auto apply = [&](Filter& f, typename Past::Event& e, bool& record) {
-      const ChannelResult r = ch.update(f, t_meas, z, R);
-      outcome = outcome_of(r, last_used_t, used, gated, resets);
+      const ChannelResult r = source.channel.update(f, t_meas, z, R);
+      outcome = source.outcome(r, time(), counters_);
+      if (r == ChannelResult::fault) fault_since_init_ = true;
       record = r == ChannelResult::used || r == ChannelResult::reset;
-      if (record) e = event(r == ChannelResult::reset ? reset_kind(kind) : kind, z, R);
+      if (record) e = event(r == ChannelResult::reset ? source.reset : source.event, z, R);
       return r != ChannelResult::fault;
     };
     if (history_.enabled() && t_meas < time() - kLateS) {
@@ -324,27 +323,6 @@ template <class Filter> class BasicFusionEngine {
     return outcome;
   }
 
-  SampleOutcome outcome_of(ChannelResult r, double& last_used_t, SampleOutcome used, SampleOutcome gated,
-                           std::uint64_t& resets) {
-    switch (r) {
-      case ChannelResult::used: last_used_t = time(); return used;
-      case ChannelResult::gated: return gated;
-      case ChannelResult::refused: ++counters_.resets_refused; return gated;
-      case ChannelResult::reset: ++resets; last_used_t = time(); return gated;
-      case ChannelResult::fault: break;
-    }
-    fault_since_init_ = true;
-    return SampleOutcome::filter_faults;
-  }
-
-  static Kind reset_kind(Kind k) {
-    switch (k) {
-      case Kind::position: return Kind::position_reset;
-      case Kind::rtk_position: return Kind::rtk_position_reset;
-      case Kind::velocity: return Kind::velocity_reset;
-      default: return Kind::heading_reset;
-    }
-  }
   template <class Vec, class Cov> static typename Past::Event event(Kind kind, const Vec& z, const Cov& R) {
     typename Past::Event e;
     e.kind = kind;
@@ -365,13 +343,12 @@ template <class Filter> class BasicFusionEngine {
     }
     initialised_ = true;
     fault_since_init_ = false;
-    last_gps_used_t_ = init_.fix_time();
-    last_compass_used_t_ = init_.yaw_time();
-    gps_.note_position(init_.fix_time(), x.template head<2>(), P.template topLeftCorner<2, 2>().diagonal().cwiseSqrt());
-    gps_channel_.clear();
-    rtk_channel_.clear();
-    vel_channel_.clear();
-    heading_channel_.clear();
+    constexpr double kNever = -std::numeric_limits<double>::infinity();
+    fix_source_.restart(init_.fix_time());
+    rtk_source_.restart(kNever);
+    velocity_source_.restart(kNever);
+    heading_source_.restart(init_.yaw_time());
+    gps_.note_position(init_.fix_time(), Model::position.of(x), Model::position.cov(P).diagonal().cwiseSqrt());
     history_.clear();
     batch_.clear();
     ++counters_.initialisations;
@@ -394,8 +371,8 @@ template <class Filter> class BasicFusionEngine {
 
   AidingStatus aiding(double t) const {
     AidingStatus a;
-    a.gps_used_t = last_gps_used_t_;
-    a.compass_used_t = last_compass_used_t_;
+    a.gps_used_t = std::max(fix_source_.last_used_t, rtk_source_.last_used_t);
+    a.compass_used_t = heading_source_.last_used_t;
     a.imu_fresh = propagator_.fresh(t);
     a.fault = fault_since_init_;
     return a;
@@ -417,9 +394,10 @@ template <class Filter> class BasicFusionEngine {
   /// The output's block of P: of the sigma points' head alone when the filter can (Ukf::covariance_block).
   static NavCovariance nav_covariance(const Filter& f) {
     if constexpr (detail::has_covariance_block<Filter>::value) {
-      return f.template covariance_block<5>();
+      return f.template covariance_block<NavLayout::kNavDim>();
     } else {
-      return f.covariance().template topLeftCorner<5, 5>();
+      const StateCov P = f.covariance();
+      return Model::nav.cov(P);
     }
   }
 
@@ -432,10 +410,10 @@ template <class Filter> class BasicFusionEngine {
   GpsPolicy gps_;
   CompassPolicy compass_;
   Initialiser<Model> init_;
-  PositionChannel gps_channel_;
-  RtkPositionChannel rtk_channel_;
-  VelocityChannel vel_channel_;
-  HeadingChannel heading_channel_;
+  AidSource<GpsPositionOf<Model>> fix_source_;        // a fix with the receiver's correlated error
+  AidSource<GpsPosition<double, Model>> rtk_source_;  // RTK: carrier phase, not that error
+  AidSource<GpsVelocityEnu<double, Model>> velocity_source_;
+  AidSource<CompassYaw<double, Model>> heading_source_;
   MeasurementTime measurement_time_;
   Past history_;
   NavStateBuilder builder_;
@@ -443,8 +421,6 @@ template <class Filter> class BasicFusionEngine {
   EngineCounters counters_;
   bool initialised_ = false;
   bool fault_since_init_ = false;
-  double last_gps_used_t_ = -std::numeric_limits<double>::infinity();
-  double last_compass_used_t_ = -std::numeric_limits<double>::infinity();
 };
 
 // The members every caller reaches the engine through (construction, push, settle, the reads),
@@ -456,11 +432,19 @@ template <class Filter>
 BasicFusionEngine<Filter>::BasicFusionEngine(const EngineConfig& config)
     : cfg_(checked(config)), filter_(detail::make_filter<Filter>(cfg_)), time_(cfg_.timing), propagator_(cfg_),
       leveller_(cfg_.imu), gps_(cfg_.gps, cfg_.plausibility), compass_(cfg_.compass), init_(cfg_),
-      gps_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
-      rtk_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps),
-      vel_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_accel_mps2),
-      heading_channel_(cfg_.gate.probability, cfg_.gate.max_consecutive_rejections,
-                       deg2rad(cfg_.plausibility.max_turn_rate_dps)),
+      fix_source_({cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps},
+                  Kind::position, Kind::position_reset, SampleOutcome::gps_used, SampleOutcome::gps_gated,
+                  &EngineCounters::gps_resets),
+      rtk_source_({cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_speed_mps},
+                  Kind::rtk_position, Kind::rtk_position_reset, SampleOutcome::gps_used, SampleOutcome::gps_gated,
+                  &EngineCounters::gps_resets),
+      velocity_source_({cfg_.gate.probability, cfg_.gate.max_consecutive_rejections, cfg_.plausibility.max_accel_mps2},
+                       Kind::velocity, Kind::velocity_reset, SampleOutcome::velocity_used, SampleOutcome::velocity_gated,
+                       &EngineCounters::velocity_resets),
+      heading_source_({cfg_.gate.probability, cfg_.gate.max_consecutive_rejections,
+                       deg2rad(cfg_.plausibility.max_turn_rate_dps)},
+                      Kind::heading, Kind::heading_reset, SampleOutcome::compass_used, SampleOutcome::compass_gated,
+                      &EngineCounters::compass_resets),
       measurement_time_(cfg_.gps), history_(cfg_.timing.history_s, cfg_.gps.latency_s > 0.0 || cfg_.gps.align_utc),
       builder_(cfg_) {
   if (cfg_.datum.use_configured) plane_.emplace(cfg_.datum.lat_deg, cfg_.datum.lon_deg, cfg_.datum.alt_m);

@@ -1,7 +1,7 @@
 #pragma once
 // GatedChannel<Meas>: one measurement stream's gate, its run of rejections and its reset.
 //   - Every update is gated by its NIS against the chi-square quantile of Meas::kDim at
-//     gate.probability (DESIGN.md, Reliability rules).
+//     gate.probability (docs/design.md, Reliability rules).
 //   - After gate.max_consecutive_rejections rejections in a row the filter, not the sensor, is
 //     taken to be wrong, and the measured states are reset to the measurement -- but only when
 //     the rejected measurements agree with each other: each within rate_bound * dt + 3 sigma of
@@ -82,7 +82,7 @@ template <class Meas> class GatedChannel {
   int max_rejections_;
   double rate_;
   int rejected_ = 0, agreeing_ = 0;
-  Rejected last_{};
+  Rejected last_{0.0, Vector::Zero(), Vector::Zero()};
 };
 
 }  // namespace usv_fusion

@@ -16,9 +16,9 @@
 #include <optional>
 
 #include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/core/samples.hpp"
 #include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/engine/counters.hpp"
-#include "usv_fusion/core/samples.hpp"
 
 namespace usv_fusion {
 

@@ -27,14 +27,18 @@
 
 namespace usv_fusion {
 
+/// What changed the filter at a History event: an IMU interval (alone or a whole batch), a used
+/// measurement, or a channel's reset to a measurement.
+enum class HistoryEventKind : std::uint8_t {
+  imu, imu_batch, position, rtk_position, velocity, heading,
+  position_reset, rtk_position_reset, velocity_reset, heading_reset
+};
+
 template <class Filter, class Model> class History {
  public:
   using Input = typename Model::Input;
   using Prop = Propagator<Model>;
-  enum class Kind : std::uint8_t {
-    imu, imu_batch, position, rtk_position, velocity, heading,
-    position_reset, rtk_position_reset, velocity_reset, heading_reset
-  };
+  using Kind = HistoryEventKind;
   struct Event {
     double t = 0.0;
     Kind kind = Kind::imu;

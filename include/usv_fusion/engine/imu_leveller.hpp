@@ -1,5 +1,5 @@
 #pragma once
-// The 3-D form of the paper's eq. 1, done once (DESIGN.md, Attitude at sea). The hull rolls and
+// The 3-D form of the paper's eq. 1, done once (docs/design.md, Attitude at sea). The hull rolls and
 // pitches, so the body FLU specific force f_b is rotated into the heading-aligned level frame
 // (x along the hull's horizontal projection, y to its left, z up) by the tilt R_t = Ry(pitch) Rx(roll):
 //     a_h = R_t f_b + g e_z     (gravity lives on z only, so the horizontal part is R_t f_b)
@@ -15,8 +15,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/core/samples.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 
 namespace usv_fusion {
 

@@ -14,8 +14,8 @@
 #include <optional>
 
 #include "usv_fusion/core/angles.hpp"
-#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/core/geodesy.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
 
 namespace usv_fusion {
 
@@ -62,13 +62,13 @@ template <class Model> class Initialiser {
       return false;
     }
     x.setZero();
-    x.template head<2>() = plane.to_en(fix_->lat_deg, fix_->lon_deg);
+    Model::position.of(x) = plane.to_en(fix_->lat_deg, fix_->lon_deg);
     x[Model::THETA] = yaw;
     P.setZero();
     P(Model::PX, Model::PX) = fix_->std.x() * fix_->std.x();
     P(Model::PY, Model::PY) = fix_->std.y() * fix_->std.y();
     const double vsd = vel_recent ? c_.gps.velocity_std_mps : c_.init.velocity_std_mps;
-    if (vel_recent) x.template segment<2>(Model::VX) = vel_->v;
+    if (vel_recent) Model::velocity.of(x) = vel_->v;
     P(Model::VX, Model::VX) = P(Model::VY, Model::VY) = vsd * vsd;
     P(Model::THETA, Model::THETA) = yaw_sd * yaw_sd;
     if constexpr (Model::kHasGpsError) {  // the fix is p + g: p = z, g = 0, correlated (Var p = R + s^2)

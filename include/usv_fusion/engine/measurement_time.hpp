@@ -1,6 +1,6 @@
 #pragma once
 // MeasurementTime: when a GPS sentence was measured, on the engine's receive-time clock
-// (DESIGN.md, Time). A fix is measured at its UTC epoch and received gps.latency_s or more later.
+// (docs/design.md, Time). A fix is measured at its UTC epoch and received gps.latency_s or more later.
 //   - Without UTC: t_measured = t_receive - gps.latency_s.
 //   - With UTC (gps.align_utc): the receive clock's offset from UTC is tracked as the running
 //     minimum of (t_receive - utc) over the last ~60 s (the least-delayed sentence), so every

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "usv_fusion/core/angles.hpp"
-#include "usv_fusion/engine/config/engine_config.hpp"
 #include "usv_fusion/core/geodesy.hpp"
 #include "usv_fusion/core/nav_state.hpp"
+#include "usv_fusion/engine/config/engine_config.hpp"
+#include "usv_fusion/models/state_layout.hpp"
 
 namespace usv_fusion {
 
@@ -24,13 +26,12 @@ class NavStateBuilder {
  public:
   explicit NavStateBuilder(const EngineConfig& c) : gps_timeout_(c.gps.timeout_s), compass_timeout_(c.compass.timeout_s) {}
 
-  /// NavState of x and P, the covariance of its first five states, at time t; only t is set
+  /// NavState of x and P, the covariance of its nav block, at time t; only t is set
   /// when there is no plane (not initialised).
   template <class Model>
   NavState build(const typename Model::State& x, const NavCovariance& P, double t, const LocalTangentPlane* plane,
                  const AidingStatus& a) const {
-    static_assert(Model::PX == 0 && Model::PY == 1 && Model::VX == 2 && Model::VY == 3 && Model::THETA == 4,
-                  "NavCovariance is the block of [px, py, vx, vy, theta]");
+    static_assert(std::is_base_of_v<NavLayout, Model>, "NavCovariance is the model's nav block");
     NavState s;
     s.t = t;
     if (!plane) return s;
@@ -52,7 +53,7 @@ class NavStateBuilder {
     s.heading_deg = yaw_to_heading_deg(s.yaw_rad);
     s.covariance = P;
     if constexpr (Model::kHasImuBias) {
-      s.accel_bias_mps2 = Eigen::Vector2d(x[Model::BAX], x[Model::BAY]);
+      s.accel_bias_mps2 = Model::accel_bias.of(x);
       s.yaw_rate_bias_rps = x[Model::BW];
     }
     auto sd = [&P](int i) { return std::sqrt(std::max(0.0, P(i, i))); };

@@ -1,5 +1,5 @@
 #pragma once
-// TimeBase: the engine's one clock (receive time, DESIGN.md Conventions) and the decision for each
+// TimeBase: the engine's one clock (receive time, docs/design.md Time) and the decision for each
 // sample's time. One bad timestamp must not redefine time: a sample far from the engine's time is
 // a suspected jump and is dropped until timing.jump_confirm_samples samples agree with it; only then
 // is it a new time base, a gap or a bridged jump. A forward jump short of a gap is also confirmed by

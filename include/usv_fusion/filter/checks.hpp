@@ -12,8 +12,8 @@
 namespace usv_fusion::detail {
 
 /// dst = src for a fixed-size matrix, as one memcpy: Eigen's fully unrolled assignment of a 10 x 10
-/// is ~300 instructions without AVX (a 2-double packet at a time through its kernel), the
-/// library's memcpy a tenth of that; the filter copies P and its factor at every commit and snapshot.
+/// moves one 2-double packet at a time without AVX, several times memcpy's cost (BENCHMARKS.md),
+/// and the filter copies P and its factor at every commit and snapshot.
 template <class Mat> inline void copy_matrix(Mat& dst, const Mat& src) {
   static_assert(Mat::SizeAtCompileTime > 0 && std::is_trivially_copyable_v<typename Mat::Scalar>);
   if (&dst != &src) std::memcpy(dst.data(), src.data(), sizeof(typename Mat::Scalar) * Mat::SizeAtCompileTime);

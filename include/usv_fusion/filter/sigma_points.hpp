@@ -116,7 +116,7 @@ inline Eigen::Matrix<Scalar, S, K> sigma_residuals_head_t(const Eigen::Matrix<Sc
 /// Weighted mean of sigma points (eqs. 10, 19) on the Space's manifold: the weighted mean
 /// of the residuals about the centre point Y0, added back to Y0. For Euclidean components
 /// this is sum_i Wm_i Y_i (the weights sum to 1); for an angle it cannot flip by pi the
-/// way a sin/cos mean can when W0 is negative (DESIGN.md, Numerics).
+/// way a sin/cos mean can when W0 is negative (docs/design.md, The filter's numerics).
 template <class Space, int D, int S, typename Scalar>
 inline Eigen::Matrix<Scalar, D, 1> sigma_mean(const Eigen::Matrix<Scalar, D, S>& Y,
                                               const Eigen::Matrix<Scalar, S, 1>& wm) {

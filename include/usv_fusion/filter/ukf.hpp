@@ -35,8 +35,8 @@
 
 #include "usv_fusion/filter/checks.hpp"
 #include "usv_fusion/filter/innovation.hpp"
-#include "usv_fusion/filter/status.hpp"
 #include "usv_fusion/filter/sigma_points.hpp"
+#include "usv_fusion/filter/status.hpp"
 
 namespace usv_fusion {
 
@@ -76,16 +76,16 @@ template <class Model> class Ukf {
 
   /// Throws std::invalid_argument for invalid parameters (see MerweWeights::make).
   explicit Ukf(Params params = {})
-      : params_(params), w_(Weights::make(params)), wh_(HeadWeights::make(params)) {
+      : params_(params), weights_(Weights::make(params)), head_weights_(HeadWeights::make(params)) {
     if (!(params.covariance_interval >= 1)) throw std::invalid_argument("UkfParams: covariance_interval must be >= 1");
     x_.setZero();
-    x0_.setZero();
+    state_at_factor_.setZero();
     P_.setIdentity();
     L_.setIdentity();
-    W_.setZero();
-    Y_.setZero();
-    Qacc_.setZero();
-    phi_acc_.setOnes();
+    head_tail_whitened_.setZero();
+    carried_points_.setZero();
+    carried_noise_.setZero();
+    carried_tail_transition_.setOnes();
   }
 
   Ukf(const Ukf&) = default;
@@ -95,20 +95,20 @@ template <class Model> class Ukf {
     if (this == &o) return *this;
     if (!same_params(params_, o.params_)) {
       params_ = o.params_;
-      w_ = o.w_;
-      wh_ = o.wh_;
+      weights_ = o.weights_;
+      head_weights_ = o.head_weights_;
     }
     x_ = o.x_;
     detail::copy_matrix(P_, o.P_);
     detail::copy_matrix(L_, o.L_);
-    W_ = o.W_;
+    head_tail_whitened_ = o.head_tail_whitened_;
     factor_ok_ = o.factor_ok_;
     pending_ = o.pending_;
     if (pending_ > 0) {
-      detail::copy_matrix(Y_, o.Y_);
-      detail::copy_matrix(Qacc_, o.Qacc_);
-      phi_acc_ = o.phi_acc_;
-      x0_ = o.x0_;
+      detail::copy_matrix(carried_points_, o.carried_points_);
+      detail::copy_matrix(carried_noise_, o.carried_noise_);
+      carried_tail_transition_ = o.carried_tail_transition_;
+      state_at_factor_ = o.state_at_factor_;
       tail_spread_ = o.tail_spread_;
     }
     return *this;
@@ -142,13 +142,13 @@ template <class Model> class Ukf {
   template <int K> Eigen::Matrix<Scalar, K, K> covariance_block() const {
     static_assert(K >= 1 && K <= kHead, "covariance_block: K must be within the head states");
     if (pending_ == 0) return P_.template topLeftCorner<K, K>();
-    const Eigen::Matrix<Scalar, kSet, K> Rt = sigma_residuals_head_t<Model, K>(Y_, x_);
-    return head_block<K>(Rt, wh_.wc.asDiagonal() * Rt);
+    const Eigen::Matrix<Scalar, kSet, K> Rt = sigma_residuals_head_t<Model, K>(carried_points_, x_);
+    return head_block<K>(Rt, head_weights_.wc.asDiagonal() * Rt);
   }
   /// Predicts since the last factorisation of P (0 .. covariance_interval - 1).
   int pending_predicts() const { return pending_; }
   const Params& params() const { return params_; }
-  const Weights& weights() const { return w_; }
+  const Weights& weights() const { return weights_; }
 
   /// Time update over dt with input u and process noise Q (eqs. 6-11).
   FilterStatus predict(Scalar dt, const Input& u, const StateCov& Q) {
@@ -156,22 +156,22 @@ template <class Model> class Ukf {
     if (dt < Scalar(0)) return FilterStatus::bad_input;
     if (!factor_ok_) return FilterStatus::fault_not_pd;
     if (pending_ == 0) {  // eqs. 6-8: draw from the factorised P
-      x0_ = x_;
+      state_at_factor_ = x_;
       draw_sigma_points();
       tail_spread_ = false;
-      detail::copy_matrix(Qacc_, Q);
-      if constexpr (kTail > 0) phi_acc_ = Model::tail_transition(u, dt);
+      detail::copy_matrix(carried_noise_, Q);
+      if constexpr (kTail > 0) carried_tail_transition_ = Model::tail_transition(u, dt);
     } else {  // carry the noise of the predicts since the factorisation through this step
-      if constexpr (detail::has_noise_carry<Model>::value) Model::carry_noise(Qacc_, u, dt);
-      Qacc_ += Q;
-      if constexpr (kTail > 0) phi_acc_ = phi_acc_.cwiseProduct(Model::tail_transition(u, dt));
+      if constexpr (detail::has_noise_carry<Model>::value) Model::carry_noise(carried_noise_, u, dt);
+      carried_noise_ += Q;
+      if constexpr (kTail > 0) carried_tail_transition_ = carried_tail_transition_.cwiseProduct(Model::tail_transition(u, dt));
     }
     propagate_sigma_set(dt, u);                         // eq. 9
     ++pending_;
-    const State m = sigma_mean<Model>(Y_, wh_.wm);      // eq. 10
+    const State m = sigma_mean<Model>(carried_points_, head_weights_.wm);      // eq. 10
     if (!m.allFinite()) return abandon(FilterStatus::fault_non_finite);
     x_ = m;
-    return pending_ >= params_.covariance_interval ? settle() : FilterStatus::ok;  // eq. 11
+    return pending_ >= params_.covariance_interval ? factor_pending() : FilterStatus::ok;  // eq. 11
   }
 
   /// Measurement update (eqs. 15-24) with the exact linear fast path when Meas::kLinear (carried
@@ -199,19 +199,19 @@ template <class Model> class Ukf {
     UpdateResult<Scalar, M> res;
     if (!detail::update_inputs_finite(z, R, gate_nis)) return res;  // fault_non_finite
     if (!factor_ok_) return fail(res, FilterStatus::fault_not_pd);
-    if (const FilterStatus st = settle(); st != FilterStatus::ok) return fail(res, st);
+    if (const FilterStatus st = factor_pending(); st != FilterStatus::ok) return fail(res, st);
     SigmaMatrix X;
-    merwe_sigma_points<Model>(x_, L_, w_.gamma, X);                 // eqs. 15-17
+    merwe_sigma_points<Model>(x_, L_, weights_.gamma, X);                 // eqs. 15-17
     Eigen::Matrix<Scalar, M, kNumSigmas> Y;
     for (int i = 0; i < kNumSigmas; ++i) Y.col(i) = Meas::h(State(X.col(i)));  // eq. 18
-    const MVec mu = sigma_mean<Meas>(Y, w_.wm);                     // eq. 19
+    const MVec mu = sigma_mean<Meas>(Y, weights_.wm);                     // eq. 19
     MCov S = R;                                                     // eq. 20
     Eigen::Matrix<Scalar, kN, M> C = Eigen::Matrix<Scalar, kN, M>::Zero();  // eq. 21
     for (int i = 0; i < kNumSigmas; ++i) {
       const MVec dy = Meas::residual(MVec(Y.col(i)), mu);
       const State dx = Model::residual(State(X.col(i)), x_);
-      S.noalias() += w_.wc[i] * (dy * dy.transpose());
-      C.noalias() += w_.wc[i] * (dx * dy.transpose());
+      S.noalias() += weights_.wc[i] * (dy * dy.transpose());
+      C.noalias() += weights_.wc[i] * (dx * dy.transpose());
     }
     return correct<Meas>(z, mu, S, C, gate_nis, res, P_);
   }
@@ -255,24 +255,24 @@ template <class Model> class Ukf {
   using SetMatrix = Eigen::Matrix<Scalar, kN, kSet>;
   using TailVector = Eigen::Matrix<Scalar, (kTail > 0 ? kTail : 1), 1>;
 
-  /// Y_ = x_, x_ (+) gamma L_k, x_ (+) -gamma L_k over the head states (eqs. 6-8; the head's factor
+  /// carried_points_ = x_, x_ (+) gamma L_k, x_ (+) -gamma L_k over the head states (eqs. 6-8; the head's factor
   /// is the top-left block of L_).
   void draw_sigma_points() {
-    Y_.col(0) = x_;
+    carried_points_.col(0) = x_;
     for (int k = 0; k < kHead; ++k) {
       State d = State::Zero();
-      d.template head<kHead>() = wh_.gamma * L_.template block<kHead, kHead>(0, 0).col(k);
-      Y_.col(1 + k) = Model::add(x_, d);
-      Y_.col(1 + kHead + k) = Model::add(x_, -d);
+      d.template head<kHead>() = head_weights_.gamma * L_.template block<kHead, kHead>(0, 0).col(k);
+      carried_points_.col(1 + k) = Model::add(x_, d);
+      carried_points_.col(1 + kHead + k) = Model::add(x_, -d);
     }
   }
 
-  /// Y_ <- f(Y_) column by column (eq. 9), or by the model's whole-set f_sigma_set.
+  /// carried_points_ <- f(carried_points_) column by column (eq. 9), or by the model's whole-set f_sigma_set.
   void propagate_sigma_set(Scalar dt, const Input& u) {
     if constexpr (detail::has_sigma_pairs<Model>::value) {
-      Model::template f_sigma_set<kHead>(Y_, u, dt);
+      Model::template f_sigma_set<kHead>(carried_points_, u, dt);
     } else {
-      for (int i = 0; i < kSet; ++i) Y_.col(i) = Model::f(State(Y_.col(i)), u, dt);
+      for (int i = 0; i < kSet; ++i) carried_points_.col(i) = Model::f(State(carried_points_.col(i)), u, dt);
     }
   }
 
@@ -283,32 +283,41 @@ template <class Model> class Ukf {
     if constexpr (kTail > 0) {
       if (tail_spread_) return form_covariance_spread(P);
     }
-    const Eigen::Matrix<Scalar, kSet, kHead> Rt = sigma_residuals_head_t<Model, kHead>(Y_, x_);
-    const Eigen::Matrix<Scalar, kSet, kHead> Rwt = wh_.wc.asDiagonal() * Rt;
+    const Eigen::Matrix<Scalar, kSet, kHead> Rt = sigma_residuals_head_t<Model, kHead>(carried_points_, x_);
+    const Eigen::Matrix<Scalar, kSet, kHead> Rwt = head_weights_.wc.asDiagonal() * Rt;
     P.template topLeftCorner<kHead, kHead>() = head_block<kHead>(Rt, Rwt);
     if constexpr (kTail > 0) {
       // D: columns wc gamma (Y+ - Y-), C = D L_hh', A = C P_hh^-1 = D L_hh^-1. Each point's residual
       // from the mean, not the pair's own difference: with a heading spread over pi the pair's
       // difference wraps (and flips A's sign), their residuals from the mean do not.
-      const Eigen::Matrix<Scalar, kHead, kHead> D =
-          wh_.gamma * (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
+      const Eigen::Matrix<Scalar, kHead, kHead> D = pair_differences(Rwt);
       // Head-tail block: A P_ht Phi' = D (L_hh^-1 P_ht) Phi'.
-      P.template topRightCorner<kHead, kTail>().noalias() = D.lazyProduct(W_) * phi_acc_.asDiagonal();
-      P.template topRightCorner<kHead, kTail>() += Qacc_.template topRightCorner<kHead, kTail>();
+      P.template topRightCorner<kHead, kTail>().noalias() =
+          D.lazyProduct(head_tail_whitened_) * carried_tail_transition_.asDiagonal();
+      P.template topRightCorner<kHead, kTail>() += carried_noise_.template topRightCorner<kHead, kTail>();
       P.template bottomLeftCorner<kTail, kHead>() = P.template topRightCorner<kHead, kTail>().transpose();
       P.template bottomRightCorner<kTail, kTail>() =
-          phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal() +
-          Qacc_.template bottomRightCorner<kTail, kTail>();
+          carried_tail_transition_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * carried_tail_transition_.asDiagonal() +
+          carried_noise_.template bottomRightCorner<kTail, kTail>();
     }
   }
 
-  /// W_ = L_hh^-1 P_ht of the factorisation just stored, by forward substitution (small, fixed size).
+  /// D' for the head-tail linearisation: gamma (R_+ - R_-) of the rows of Rwt (one weighted residual per
+  /// sigma point, point by row), i.e. each sigma pair's weighted difference, transposed (columns: pairs).
+  template <class Derived>
+  Eigen::Matrix<Scalar, Derived::ColsAtCompileTime, kHead> pair_differences(const Eigen::MatrixBase<Derived>& Rwt) const {
+    return head_weights_.gamma *
+           (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
+  }
+
+  /// head_tail_whitened_ = L_hh^-1 P_ht of the factorisation just stored, by forward substitution
+  /// (small, fixed size).
   void solve_tail() {
     if constexpr (kTail > 0) {
-      W_ = P_.template topRightCorner<kHead, kTail>();
+      head_tail_whitened_ = P_.template topRightCorner<kHead, kTail>();
       for (int r = 0; r < kHead; ++r) {
-        for (int c = 0; c < r; ++c) W_.row(r) -= L_(r, c) * W_.row(c);
-        W_.row(r) /= L_(r, r);
+        for (int c = 0; c < r; ++c) head_tail_whitened_.row(r) -= L_(r, c) * head_tail_whitened_.row(c);
+        head_tail_whitened_.row(r) /= L_(r, r);
       }
     }
   }
@@ -319,16 +328,16 @@ template <class Model> class Ukf {
   /// Phi P_tt Phi', and the carried noise. Without tail spread it is form_covariance's formula.
   void form_covariance_spread(StateCov& P) const {
     if constexpr (kTail > 0) {  // (a member every explicit instantiation compiles, also without a tail)
-      const Eigen::Matrix<Scalar, kSet, kN> Rt = sigma_residuals_head_t<Model, kN>(Y_, x_);
-      const Eigen::Matrix<Scalar, kSet, kN> Rwt = wh_.wc.asDiagonal() * Rt;
+      const Eigen::Matrix<Scalar, kSet, kN> Rt = sigma_residuals_head_t<Model, kN>(carried_points_, x_);
+      const Eigen::Matrix<Scalar, kSet, kN> Rwt = head_weights_.wc.asDiagonal() * Rt;
       P = head_block<kN>(Rt, Rwt);
-      const Eigen::Matrix<Scalar, kN, kHead> D =
-          wh_.gamma * (Rwt.template middleRows<kHead>(1) - Rwt.template middleRows<kHead>(1 + kHead)).transpose();
-      const Eigen::Matrix<Scalar, kN, kTail> X = D.lazyProduct(W_) * phi_acc_.asDiagonal();
+      const Eigen::Matrix<Scalar, kN, kHead> D = pair_differences(Rwt);
+      const Eigen::Matrix<Scalar, kN, kTail> X =
+          D.lazyProduct(head_tail_whitened_) * carried_tail_transition_.asDiagonal();
       P.template rightCols<kTail>() += X;
       P.template bottomRows<kTail>() += X.transpose();
       P.template bottomRightCorner<kTail, kTail>() +=
-          phi_acc_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * phi_acc_.asDiagonal();
+          carried_tail_transition_.asDiagonal() * P_.template bottomRightCorner<kTail, kTail>() * carried_tail_transition_.asDiagonal();
     } else {
       (void)P;
     }
@@ -354,24 +363,24 @@ template <class Model> class Ukf {
     constexpr int M = Meas::kDim;
     const Eigen::Matrix<Scalar, M, kN> H = Meas::H();
     SetMatrix Rr;  // the points' residuals r_i = Y_i (-) x
-    sigma_residuals<Model>(Y_, x_, Rr);
+    sigma_residuals<Model>(carried_points_, x_, Rr);
     Eigen::Matrix<Scalar, M, kSet> Rh;  // H r_i
     Eigen::Matrix<Scalar, kN, M> G;     // Q H'
     if (detail::selects_states<Meas>()) {  // H picks states: rows and columns, no products
       for (int j = 0; j < M; ++j) {
         Rh.row(j) = Rr.row(Meas::kIndex[j]);
-        G.col(j) = Qacc_.col(Meas::kIndex[j]);
+        G.col(j) = carried_noise_.col(Meas::kIndex[j]);
       }
     } else {
       Rh.noalias() = H.lazyProduct(Rr);
-      G.noalias() = Qacc_.lazyProduct(H.transpose());
+      G.noalias() = carried_noise_.lazyProduct(H.transpose());
     }
-    const Eigen::Matrix<Scalar, M, kSet> Rwh = Rh * wh_.wc.asDiagonal();
+    const Eigen::Matrix<Scalar, M, kSet> Rwh = Rh * head_weights_.wc.asDiagonal();
     Eigen::Matrix<Scalar, kN, M> C = Rr.lazyProduct(Rwh.transpose()) + G;  // eq. 21
     if constexpr (kTail > 0) {
-      const Eigen::Matrix<Scalar, M, kHead> HD =
-          wh_.gamma * (Rwh.template middleCols<kHead>(1) - Rwh.template middleCols<kHead>(1 + kHead));
-      C.template bottomRows<kTail>() += phi_acc_.asDiagonal() * W_.transpose() * HD.transpose();
+      const Eigen::Matrix<Scalar, M, kHead> HD = pair_differences(Rwh.transpose());
+      C.template bottomRows<kTail>() +=
+          carried_tail_transition_.asDiagonal() * head_tail_whitened_.transpose() * HD.transpose();
     }
     typename Meas::Cov S = H * C + R;  // eq. 20
     Eigen::LLT<typename Meas::Cov> llt;
@@ -379,12 +388,13 @@ template <class Model> class Ukf {
     const Eigen::Matrix<Scalar, kN, M> K = detail::solve_factored(llt, C.transpose()).transpose();  // eq. 22
     const State m = Model::add(x_, K * res.innovation);                                       // eq. 23
     if (!m.allFinite()) return fail(res, FilterStatus::fault_non_finite);  // (a NaN in K alone: the next predict's mean)
-    for (int i = 0; i < kSet; ++i) Y_.col(i) = Model::add(m, State(Rr.col(i) - K * Rh.col(i)));  // eq. 24: points
+    for (int i = 0; i < kSet; ++i) carried_points_.col(i) = Model::add(m, State(Rr.col(i) - K * Rh.col(i)));  // eq. 24: points
     // and the noise: Q - K G' - G K' + K (H G + R) K', its lower triangle mirrored (symmetric as formed)
     const Eigen::Matrix<Scalar, kN, M> KS = K * (H * G + R);
     for (int c = 0; c < kN; ++c)
       for (int r = c; r < kN; ++r)
-        Qacc_(c, r) = Qacc_(r, c) += KS.row(r).dot(K.row(c)) - K.row(r).dot(G.row(c)) - G.row(r).dot(K.row(c));
+        carried_noise_(c, r) = carried_noise_(r, c) +=
+            KS.row(r).dot(K.row(c)) - K.row(r).dot(G.row(c)) - G.row(r).dot(K.row(c));
     x_ = m;
     if constexpr (kTail > 0) tail_spread_ = true;
     res.status = FilterStatus::ok;
@@ -397,7 +407,7 @@ template <class Model> class Ukf {
   template <int K>
   Eigen::Matrix<Scalar, K, K> head_block(const Eigen::Matrix<Scalar, kSet, K>& Rt,
                                          const Eigen::Matrix<Scalar, kSet, K>& Rwt) const {
-    Eigen::Matrix<Scalar, K, K> B = Qacc_.template topLeftCorner<K, K>();
+    Eigen::Matrix<Scalar, K, K> B = carried_noise_.template topLeftCorner<K, K>();
     for (int c = 0; c < K; ++c) {  // lower triangle, mirrored: symmetric by construction
       B(c, c) += Rwt.col(c).dot(Rt.col(c));
       for (int r = c + 1; r < K; ++r) B(c, r) = B(r, c) += Rwt.col(r).dot(Rt.col(c));
@@ -406,7 +416,7 @@ template <class Model> class Ukf {
   }
 
   /// The pending predicts' P formed and factored (commit); on a fault, back to the last factorisation.
-  FilterStatus settle() {
+  FilterStatus factor_pending() {
     if (pending_ == 0) return FilterStatus::ok;
     StateCov P;
     form_covariance(P);
@@ -417,7 +427,7 @@ template <class Model> class Ukf {
     return FilterStatus::ok;
   }
   FilterStatus abandon(FilterStatus st) {
-    x_ = x0_;
+    x_ = state_at_factor_;
     pending_ = 0;
     tail_spread_ = false;
     return st;
@@ -464,23 +474,23 @@ template <class Model> class Ukf {
   }
 
   Params params_;
-  Weights w_;
-  HeadWeights wh_;
+  Weights weights_;
+  HeadWeights head_weights_;
   State x_;
   StateCov P_;
   StateCov L_;  // lower Cholesky factor of P_, valid when factor_ok_
   // L_hh^-1 P_ht of P_ (its linear tail's part, filter/ukf.hpp's file comment), formed with each factor
-  Eigen::Matrix<Scalar, (kTail > 0 ? kHead : 1), (kTail > 0 ? kTail : 1)> W_;
+  Eigen::Matrix<Scalar, (kTail > 0 ? kHead : 1), (kTail > 0 ? kTail : 1)> head_tail_whitened_;
   bool factor_ok_ = true;
   // Carried between factorisations (pending_ > 0): the propagated sigma points, the process noise,
   // the tail's transition, the state at the factorisation (restored on a fault), and whether a carried
   // update has spread the points in the tail (form_covariance_spread).
   int pending_ = 0;
   bool tail_spread_ = false;
-  SetMatrix Y_;
-  StateCov Qacc_;
-  TailVector phi_acc_;
-  State x0_;
+  SetMatrix carried_points_;
+  StateCov carried_noise_;
+  TailVector carried_tail_transition_;
+  State state_at_factor_;
 };
 
 }  // namespace usv_fusion

@@ -13,18 +13,14 @@
 
 namespace usv_fusion {
 
-template <typename Scalar_> struct UsvBiasModel {
+template <typename Scalar_> struct UsvBiasModel : BiasLayout {
   using Scalar = Scalar_;
-  using Base = UsvModel<Scalar>;
-  static constexpr int kStateDim = 8;
-  static constexpr bool kHasImuBias = true;
-  static constexpr bool kHasGpsError = false;
-  static constexpr int kAngleIndex = 4;  // THETA: residual() wraps it, the rest is Euclidean
-  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
-  enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7 };
+  using Paper = UsvModel<Scalar>;
+  static constexpr int kStateDim = kinematic.kSize;
+  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/sigma_pairs.hpp)
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
-  using Input = typename Base::Input;
+  using Input = typename Paper::Input;
 
   /// The bias-corrected input; no input (u.present false): no motion, and the biases do not act.
   static Input corrected(const State& x, const Input& u) { return corrected_head(x, u); }
@@ -37,11 +33,11 @@ template <typename Scalar_> struct UsvBiasModel {
   /// eq. 4 (UsvModel::f) with the bias-corrected input; biases held.
   static State f(const State& x, const Input& u, Scalar dt) {
     State y = x;
-    Base::step_into(x, corrected(x, u), dt, y);
+    Paper::step_into(x, corrected(x, u), dt, y);
     return y;
   }
 
-  /// For usv_sigma_pairs (models/usv_model.hpp): theta_mid of f and f with its
+  /// For propagate_sigma_pairs (filter/sigma_pairs.hpp): theta_mid of f and f with its
   /// cos/sin. The same for any state that starts with this layout (UsvGpsErrorModel).
   template <class V> static Scalar mid_heading_head(const V& x, const Input& u, Scalar dt) {
     return x[THETA] + Scalar(0.5) * corrected_head(x, u).yaw_rate * dt;
@@ -49,14 +45,14 @@ template <typename Scalar_> struct UsvBiasModel {
   template <class V> static void f_rotated_head(const V& x, const Input& u, Scalar dt, Scalar c, Scalar s, V& y) {
     const Input uc = corrected_head(x, u);
     y = x;
-    Base::step_rotated(x, uc, dt, MidpointRotation<Scalar>(c, s, uc), y);
+    Paper::step_rotated(x, uc, dt, MidpointRotation<Scalar>(c, s, uc), y);
   }
   static Scalar mid_heading(const State& x, const Input& u, Scalar dt) { return mid_heading_head(x, u, dt); }
   static void f_rotated(const State& x, const Input& u, Scalar dt, Scalar c, Scalar s, State& y) {
     f_rotated_head(x, u, dt, c, s, y);
   }
   template <int K> static void f_sigma_set(Eigen::Matrix<Scalar, kStateDim, 2 * K + 1>& Y, const Input& u, Scalar dt) {
-    usv_sigma_pairs<UsvBiasModel, K>(Y, u, dt);
+    propagate_sigma_pairs<UsvBiasModel, K>(Y, u, dt);
   }
   static void carry_noise(StateCov& Q, const Input&, Scalar dt) { carry_cv_noise(Q, dt); }
 
@@ -74,7 +70,7 @@ template <typename Scalar_> struct UsvBiasModel {
   }
   /// process_noise()'s non-zero entries written into a zeroed Q whose top-left 8 x 8 is this layout.
   template <class Mat> static void set_process_noise(Mat& Q, Scalar dt, const NoiseDensities<Scalar>& q) {
-    Base::set_process_noise(Q, dt, q.accel_psd, q.yaw_rate_psd);
+    Paper::set_process_noise(Q, dt, q.accel_psd, q.yaw_rate_psd);
     Q(BAX, BAX) = Q(BAY, BAY) = q.accel_bias_psd * dt;
     Q(BW, BW) = q.yaw_rate_bias_psd * dt;
   }
@@ -82,14 +78,14 @@ template <typename Scalar_> struct UsvBiasModel {
   /// No IMU: no motion input, and the bias states do not act on the kinematics.
   static Input zero_motion_input(const State&) { return Input{0, 0, 0, false}; }
 
-  static State add(const State& x, const State& dx) { return Base::add_wrapped(x, dx); }
-  static State residual(const State& a, const State& b) { return Base::residual_wrapped(a, b); }
+  static State add(const State& x, const State& dx) { return Paper::add_wrapped(x, dx); }
+  static State residual(const State& a, const State& b) { return Paper::residual_wrapped(a, b); }
 
   /// df/dx for the EKF.
   static StateCov jacobian(const State& x, const Input& u, Scalar dt) {
     const Input c = corrected(x, u);
     StateCov F = StateCov::Identity();
-    F.template topLeftCorner<5, 5>() = Base::jacobian(typename Base::State(x.template head<5>()), c, dt);
+    nav.cov(F) = Paper::jacobian(typename Paper::State(nav.of(x)), c, dt);
     const MidpointRotation<Scalar> r(x[THETA], c, dt);
     const Scalar cs = r.c, sn = r.s, anx = r.anx, any = r.any;
     const Scalar dt2 = Scalar(0.5) * dt * dt;
@@ -104,11 +100,11 @@ template <typename Scalar_> struct UsvBiasModel {
       F(VX + i, BW) = dbw[i] * dt;
     }
     F(THETA, BW) = -dt;
-    if (!u.present) F.template block<5, 3>(0, BAX).setZero();
+    if (!u.present) F.template block<kNavDim, imu_bias.kSize>(PX, BAX).setZero();
     return F;
   }
 
-  static bool input_finite(const Input& u) { return Base::input_finite(u); }
+  static bool input_finite(const Input& u) { return Paper::input_finite(u); }
 };
 
 }  // namespace usv_fusion

@@ -15,16 +15,12 @@
 
 namespace usv_fusion {
 
-template <typename Scalar_> struct UsvGpsErrorModel {
+template <typename Scalar_> struct UsvGpsErrorModel : GpsErrorLayout {
   using Scalar = Scalar_;
   using Kinematic = UsvBiasModel<Scalar>;
-  static constexpr int kStateDim = 10;
-  static constexpr bool kHasImuBias = true;
-  static constexpr bool kHasGpsError = true;
-  static constexpr int kAngleIndex = 4;  // THETA: residual() wraps it, the rest is Euclidean
-  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
-  static constexpr int kLinearTail = 2;  // ge, gn: linear, and in f of no other state (filter/ukf.hpp)
-  enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4, BAX = 5, BAY = 6, BW = 7, GE = 8, GN = 9 };
+  static constexpr int kStateDim = GE + gps_error.kSize;
+  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/sigma_pairs.hpp)
+  static constexpr int kLinearTail = gps_error.kSize;  // ge, gn: linear, and in f of no other state (filter/ukf.hpp)
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
   using Input = typename Kinematic::Input;
@@ -38,7 +34,7 @@ template <typename Scalar_> struct UsvGpsErrorModel {
     return y;
   }
 
-  /// For usv_sigma_pairs (models/usv_model.hpp): f() with the cos/sin of its midpoint heading given.
+  /// For propagate_sigma_pairs (filter/sigma_pairs.hpp): f() with the cos/sin of its midpoint heading given.
   static Scalar mid_heading(const State& x, const Input& u, Scalar dt) { return Kinematic::mid_heading_head(x, u, dt); }
   static void f_rotated(const State& x, const Input& u, Scalar dt, Scalar c, Scalar s, State& y) {
     Kinematic::f_rotated_head(x, u, dt, c, s, y);
@@ -46,7 +42,7 @@ template <typename Scalar_> struct UsvGpsErrorModel {
     y[GN] = u.gps_error_decay * x[GN];
   }
   template <int K> static void f_sigma_set(Eigen::Matrix<Scalar, kStateDim, 2 * K + 1>& Y, const Input& u, Scalar dt) {
-    usv_sigma_pairs<UsvGpsErrorModel, K>(Y, u, dt);
+    propagate_sigma_pairs<UsvGpsErrorModel, K>(Y, u, dt);
   }
   /// The noise carried through a step: the kinematics' constant-velocity part, the error's decay.
   static void carry_noise(StateCov& Q, const Input& u, Scalar dt) {
@@ -65,7 +61,7 @@ template <typename Scalar_> struct UsvGpsErrorModel {
     return Q;
   }
 
-  static Input zero_motion_input(const State& x) { return Kinematic::zero_motion_input(typename Kinematic::State(x.template head<8>())); }
+  static Input zero_motion_input(const State& x) { return Kinematic::zero_motion_input(typename Kinematic::State(kinematic.of(x))); }
   static State add(const State& x, const State& dx) { return UsvModel<Scalar>::add_wrapped(x, dx); }
   static State residual(const State& a, const State& b) { return UsvModel<Scalar>::residual_wrapped(a, b); }
 
@@ -76,7 +72,7 @@ template <typename Scalar_> struct UsvGpsErrorModel {
 
   static StateCov jacobian(const State& x, const Input& u, Scalar dt) {
     StateCov F = StateCov::Identity();
-    F.template topLeftCorner<8, 8>() = Kinematic::jacobian(typename Kinematic::State(x.template head<8>()), u, dt);
+    kinematic.cov(F) = Kinematic::jacobian(typename Kinematic::State(kinematic.of(x)), u, dt);
     F(GE, GE) = F(GN, GN) = u.gps_error_decay;
     return F;
   }

@@ -18,6 +18,8 @@
 #include <cmath>
 
 #include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/filter/sigma_pairs.hpp"
+#include "usv_fusion/models/state_layout.hpp"
 
 namespace usv_fusion {
 
@@ -50,80 +52,27 @@ template <typename Scalar> struct MidpointRotation {
     anx = c * u.ax - s * u.ay;  // eq. 1
     any = s * u.ax + c * u.ay;
   }
-  /// The same from the cosine and sine of theta_mid, computed elsewhere (usv_sigma_pairs below).
+  /// The same from the cosine and sine of theta_mid, computed elsewhere (propagate_sigma_pairs).
   MidpointRotation(Scalar cos_mid, Scalar sin_mid, const ImuInput<Scalar>& u) : c(cos_mid), s(sin_mid) {
     anx = c * u.ax - s * u.ay;  // eq. 1
     any = s * u.ax + c * u.ay;
   }
 };
 
-/// cos and sin of a small angle (|a| <= 0.5 rad: Taylor to the a^16 / a^15 terms, whose remainder is
-/// below 1e-19; the sigma pairs' offsets delta_k are usually a few degrees), else std::cos/sin.
-template <typename Scalar> inline void small_angle_cos_sin(Scalar a, Scalar& c, Scalar& s) {
-  if (!(std::abs(a) <= Scalar(0.5))) {
-    c = std::cos(a);
-    s = std::sin(a);
-    return;
-  }
-  const Scalar a2 = a * a;
-  s = a + a * a2 * (Scalar(-1.0 / 6) + a2 * (Scalar(1.0 / 120) + a2 * (Scalar(-1.0 / 5040) + a2 * (Scalar(1.0 / 362880) +
-      a2 * (Scalar(-1.0 / 39916800) + a2 * (Scalar(1.0 / 6227020800.0) + a2 * Scalar(-1.0 / 1307674368000.0)))))));
-  c = Scalar(1) + a2 * (Scalar(-0.5) + a2 * (Scalar(1.0 / 24) + a2 * (Scalar(-1.0 / 720) + a2 * (Scalar(1.0 / 40320) +
-      a2 * (Scalar(-1.0 / 3628800) + a2 * (Scalar(1.0 / 479001600) + a2 * (Scalar(-1.0 / 87178291200.0) +
-      a2 * Scalar(1.0 / 20922789888000.0))))))));
-}
-
-/// f of a model M of this family over a sigma set Y = [c, p_0 .. p_K-1, m_0 .. m_K-1], in place:
-/// each pair (p_k, m_k) lies symmetric about c in the states theta_mid depends on (heading, yaw-rate
-/// bias), which f keeps so (it is linear in them), whether drawn (filter/sigma_points.hpp order) or
-/// carried through earlier steps. Their midpoint headings are theta_mid(c) +- delta_k, so a pair shares
-/// one sin/cos of delta_k by the angle-addition formulas: one std::sin/cos evaluation instead of 2K + 1
-/// (delta_k's by small_angle_cos_sin), equal to f per point to rounding (test_perf_equivalence.cpp).
-/// M: State, Input, Scalar, kStateDim, mid_heading(x, u, dt) (= theta_mid of f at x),
-///    f_rotated(x, u, dt, cos_mid, sin_mid, y) (= f(x, u, dt) with the given cos/sin of theta_mid).
-template <class M, int K>
-inline void usv_sigma_pairs(Eigen::Matrix<typename M::Scalar, M::kStateDim, 2 * K + 1>& Y, const typename M::Input& u,
-                            typename M::Scalar dt) {
-  using Scalar = typename M::Scalar;
-  using State = typename M::State;
-  const State c = Y.col(0);
-  const Scalar th = M::mid_heading(c, u, dt);
-  const Scalar c0 = std::cos(th), s0 = std::sin(th);
-  State y;
-  M::f_rotated(c, u, dt, c0, s0, y);
-  Y.col(0) = y;
-  for (int k = 0; k < K; ++k) {
-    const State p = Y.col(1 + k), m = Y.col(1 + K + k);
-    const Scalar del =
-        Scalar(0.5) * (wrap_pi(M::mid_heading(p, u, dt) - th) - wrap_pi(M::mid_heading(m, u, dt) - th));
-    Scalar cd, sd;
-    small_angle_cos_sin(del, cd, sd);
-    const Scalar cc = c0 * cd, ss = s0 * sd, sc = s0 * cd, cs = c0 * sd;
-    M::f_rotated(p, u, dt, cc - ss, sc + cs, y);  // cos, sin of theta_mid + delta
-    Y.col(1 + k) = y;
-    M::f_rotated(m, u, dt, cc + ss, sc - cs, y);  // of theta_mid - delta
-    Y.col(1 + K + k) = y;
-  }
-}
-
 /// Q <- F Q F' for the constant-velocity part of one step (p += v dt) of a model of this family: the
 /// process noise of earlier steps carried through this one (filter/ukf.hpp, covariance interval).
 template <class Mat, typename Scalar> inline void carry_cv_noise(Mat& Q, Scalar dt) {
-  constexpr int PX = 0, PY = 1, VX = 2, VY = 3;
+  enum : int { PX = NavLayout::PX, PY = NavLayout::PY, VX = NavLayout::VX, VY = NavLayout::VY };
   Q.row(PX) += dt * Q.row(VX);
   Q.row(PY) += dt * Q.row(VY);
   Q.col(PX) += dt * Q.col(VX);
   Q.col(PY) += dt * Q.col(VY);
 }
 
-template <typename Scalar_> struct UsvModel {
+template <typename Scalar_> struct UsvModel : NavLayout {
   using Scalar = Scalar_;
-  static constexpr int kStateDim = 5;  // eq. 2: [px, py, vx, vy, theta]
-  static constexpr bool kHasImuBias = false;
-  static constexpr bool kHasGpsError = false;
-  static constexpr int kAngleIndex = 4;  // THETA: residual() wraps it, the rest is Euclidean
-  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/ukf.hpp)
-  enum : int { PX = 0, PY = 1, VX = 2, VY = 3, THETA = 4 };
+  static constexpr int kStateDim = kNavDim;  // eq. 2: [px, py, vx, vy, theta]
+  static constexpr bool kSigmaPairs = true;  // f_sigma_set: one sin/cos per sigma pair (filter/sigma_pairs.hpp)
   using State = Eigen::Matrix<Scalar, kStateDim, 1>;
   using StateCov = Eigen::Matrix<Scalar, kStateDim, kStateDim>;
   using Input = ImuInput<Scalar>;
@@ -150,14 +99,14 @@ template <typename Scalar_> struct UsvModel {
     y[THETA] = wrap_pi(x[THETA] + u.yaw_rate * dt);
   }
 
-  /// For usv_sigma_pairs: theta_mid of f at x, and f with its cos/sin.
+  /// For propagate_sigma_pairs: theta_mid of f at x, and f with its cos/sin.
   static Scalar mid_heading(const State& x, const Input& u, Scalar dt) { return x[THETA] + Scalar(0.5) * u.yaw_rate * dt; }
   static void f_rotated(const State& x, const Input& u, Scalar dt, Scalar c, Scalar s, State& y) {
     step_rotated(x, u, dt, MidpointRotation<Scalar>(c, s, u), y);
   }
-  /// f over a sigma set in place (usv_sigma_pairs), and the noise carried through a step.
+  /// f over a sigma set in place (propagate_sigma_pairs), and the noise carried through a step.
   template <int K> static void f_sigma_set(Eigen::Matrix<Scalar, kStateDim, 2 * K + 1>& Y, const Input& u, Scalar dt) {
-    usv_sigma_pairs<UsvModel, K>(Y, u, dt);
+    propagate_sigma_pairs<UsvModel, K>(Y, u, dt);
   }
   static void carry_noise(StateCov& Q, const Input&, Scalar dt) { carry_cv_noise(Q, dt); }
 

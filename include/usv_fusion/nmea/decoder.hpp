@@ -173,9 +173,9 @@ inline ImuSample to_imu(const VnimuMessage& m, double t) {
   return s;
 }
 
-/// RMC velocity: only from a valid fix (rmc_valid) with a speed.
-/// RMC velocity: a speed with status A. A mode that is not a measurement (E, M, S, N) is passed on
-/// in `quality`: the engine rejects and counts it (one place decides, for every sentence type).
+/// RMC velocity: a speed with status A and a navigational status other than V (unsafe). A mode that
+/// is not a measurement (E, M, S, N) is passed on in `quality`: the engine rejects and counts it
+/// (one place decides, for every sentence type).
 inline std::optional<GpsVelocity> to_velocity(const RmcMessage& m, double t) {
   if (m.status != 'A' || m.nav_status == 'V' || !m.sog_mps) return std::nullopt;
   GpsVelocity v;

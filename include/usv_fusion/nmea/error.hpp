@@ -1,5 +1,5 @@
 #pragma once
-// Why an NMEA sentence was rejected: one named reason per failure class (issue 2).
+// Why an NMEA sentence was rejected: one named reason per failure class, so that every rejected byte is counted by why.
 #include <cstddef>
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// LineFramer: bytes in any chunking in, complete sentences out (DESIGN.md data flow).
+// LineFramer: bytes in any chunking in, complete sentences out (docs/design.md, Data flow).
 //   - a sentence starts at '$' or '!' and ends at CR or LF (so CR, LF, CRLF, CRCRLF all work;
 //     the extra line-end bytes are skipped);
 //   - bytes outside a sentence (a stream that starts mid-sentence, comments, noise) are

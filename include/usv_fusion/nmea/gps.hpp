@@ -150,6 +150,20 @@ inline Error split_min(const Sentence& s, Fields& f, std::size_t min_fields) {
   if (Error e = split_fields(s.data, f); e != Error::none) return e;
   return f.size() < min_fields ? Error::missing_field : Error::none;
 }
+
+/// The frame of every field-checked parser: the fields (at least min_fields), a fresh message,
+/// body(f, c) checking each field into m through c, and on any error the message reset to empty
+/// (never half a message); on success the count of informative fields left absent.
+template <class Msg, class Body> Error parse_checked(const Sentence& s, std::size_t min_fields, Msg& m, Body&& body) {
+  Fields f;
+  if (Error e = split_min(s, f, min_fields); e != Error::none) return e;
+  FieldCheck c;
+  m = Msg{};
+  body(f, c);
+  if (c.e != Error::none) m = Msg{};
+  else m.informative_dropped = c.dropped;
+  return c.e;
+}
 /// Date "ddmmyy" (day 1..31, month 1..12) as the integer ddmmyy.
 inline Error opt_date(std::string_view f, std::optional<int>& out) {
   out.reset();
@@ -165,145 +179,117 @@ inline Error opt_date(std::string_view f, std::optional<int>& out) {
 
 /// $--GGA,utc,lat,N,lon,E,quality,nsats,hdop,alt,M,geoid,M,age,station
 inline Error parse_gga(const Sentence& s, GgaMessage& m) {
-  Fields f;
-  if (Error e = detail::split_min(s, f, 6); e != Error::none) return e;
-  detail::FieldCheck c;
-  m = GgaMessage{};
-  c(opt_utc(f[0], m.utc_s));
-  c(opt_lat_lon(f[1], f[2], true, m.lat_deg));
-  c(opt_lat_lon(f[3], f[4], false, m.lon_deg));
-  c(opt_uint(f[5], 8, m.fix_quality));
-  c(opt_uint(f[6], kMaxSatellites, m.num_sats));
-  c(opt_decimal_in(f[7], 0.0, kMaxDop, m.hdop));
-  c(opt_decimal_in(f[8], kMinAltitudeM, kMaxAltitudeM, m.alt_m));
-  c.informative(opt_decimal_in(f[10], -kMaxGeoidSepM, kMaxGeoidSepM, m.geoid_sep_m));
-  c.informative(opt_decimal_in(f[12], 0.0, kMaxDgpsAgeS, m.dgps_age_s));
-  c.informative(opt_uint(f[13], kMaxDgpsStation, m.dgps_station));
-  c.extra(f, 14);
-  if (c.e != Error::none) m = GgaMessage{};
-  else m.informative_dropped = c.dropped;
-  return c.e;
+  return detail::parse_checked(s, 6, m, [&m](const Fields& f, detail::FieldCheck& c) {
+    c(opt_utc(f[0], m.utc_s));
+    c(opt_lat_lon(f[1], f[2], true, m.lat_deg));
+    c(opt_lat_lon(f[3], f[4], false, m.lon_deg));
+    c(opt_uint(f[5], 8, m.fix_quality));
+    c(opt_uint(f[6], kMaxSatellites, m.num_sats));
+    c(opt_decimal_in(f[7], 0.0, kMaxDop, m.hdop));
+    c(opt_decimal_in(f[8], kMinAltitudeM, kMaxAltitudeM, m.alt_m));
+    c.informative(opt_decimal_in(f[10], -kMaxGeoidSepM, kMaxGeoidSepM, m.geoid_sep_m));
+    c.informative(opt_decimal_in(f[12], 0.0, kMaxDgpsAgeS, m.dgps_age_s));
+    c.informative(opt_uint(f[13], kMaxDgpsStation, m.dgps_station));
+    c.extra(f, 14);
+  });
 }
 
 /// $--RMC,utc,status,lat,N,lon,E,sog_kn,cog,ddmmyy,magvar,E/W,mode,navstatus
 /// 8..10 fields: NMEA 1.x/2.0 cut short; 11: 2.0 (variation + E/W); 12: 2.3 (+ mode); 13: 4.1
 /// (+ navigational status). A variation without its E/W (10 fields) is kept only when zero.
 inline Error parse_rmc(const Sentence& s, RmcMessage& m) {
-  Fields f;
-  if (Error e = detail::split_min(s, f, 8); e != Error::none) return e;
-  detail::FieldCheck c;
-  m = RmcMessage{};
-  c(opt_utc(f[0], m.utc_s));
-  c(opt_char(f[1], "AV", m.status));
-  c(opt_lat_lon(f[2], f[3], true, m.lat_deg));
-  c(opt_lat_lon(f[4], f[5], false, m.lon_deg));
-  c(opt_decimal_in(f[6], 0.0, kMaxSpeedKn, m.sog_mps));
-  if (m.sog_mps) *m.sog_mps *= kKnotToMps;
-  c(opt_decimal_in(f[7], 0.0, kMaxCourseDeg, m.cog_deg));
-  c.informative(detail::opt_date(f[8], m.date_ddmmyy));
-  c.informative(opt_east_positive(f[9], f[10], 180.0, m.mag_var_deg));  // f[10] empty below 11 fields
-  c.informative(opt_char(f[11], detail::kFaaModes, m.mode));
-  c.informative(opt_char(f[12], "SCUV", m.nav_status));
-  c.extra(f, 13);
-  if (c.e != Error::none) m = RmcMessage{};
-  else m.informative_dropped = c.dropped;
-  return c.e;
+  return detail::parse_checked(s, 8, m, [&m](const Fields& f, detail::FieldCheck& c) {
+    c(opt_utc(f[0], m.utc_s));
+    c(opt_char(f[1], "AV", m.status));
+    c(opt_lat_lon(f[2], f[3], true, m.lat_deg));
+    c(opt_lat_lon(f[4], f[5], false, m.lon_deg));
+    c(opt_decimal_in(f[6], 0.0, kMaxSpeedKn, m.sog_mps));
+    if (m.sog_mps) *m.sog_mps *= kKnotToMps;
+    c(opt_decimal_in(f[7], 0.0, kMaxCourseDeg, m.cog_deg));
+    c.informative(detail::opt_date(f[8], m.date_ddmmyy));
+    c.informative(opt_east_positive(f[9], f[10], 180.0, m.mag_var_deg));  // f[10] empty below 11 fields
+    c.informative(opt_char(f[11], detail::kFaaModes, m.mode));
+    c.informative(opt_char(f[12], "SCUV", m.nav_status));
+    c.extra(f, 13);
+  });
 }
 
 /// $--VTG,cog_true,T,cog_mag,M,sog_kn,N,sog_kmh,K,mode   or the old  $--VTG,cog_true,cog_mag,sog_kn,sog_kmh
 inline Error parse_vtg(const Sentence& s, VtgMessage& m) {
-  Fields f;
-  if (Error e = detail::split_min(s, f, 4); e != Error::none) return e;
-  detail::FieldCheck c;
-  m = VtgMessage{};
-  m.old_form = !(f[1] == "T" || f.size() >= 8);
-  std::string_view kn_field, kmh_field;
-  if (m.old_form) {
-    c(opt_decimal_in(f[0], 0.0, kMaxCourseDeg, m.cog_true_deg));
-    c.informative(opt_decimal_in(f[1], 0.0, kMaxCourseDeg, m.cog_mag_deg));
-    kn_field = f[2];
-    kmh_field = f[3];
-    c.extra(f, 4);
-  } else {
-    // Unit letters are checked when present (some receivers leave them empty).
-    if (!(f[1].empty() || f[1] == "T") || !(f[5].empty() || f[5] == "N") || !(f[7].empty() || f[7] == "K"))
-      c(Error::bad_field);
-    c(opt_decimal_in(f[0], 0.0, kMaxCourseDeg, m.cog_true_deg));
-    if (!(f[3].empty() || f[3] == "M")) {
-      c.informative(Error::bad_field);
+  return detail::parse_checked(s, 4, m, [&m](const Fields& f, detail::FieldCheck& c) {
+    m.old_form = !(f[1] == "T" || f.size() >= 8);
+    std::string_view kn_field, kmh_field;
+    if (m.old_form) {
+      c(opt_decimal_in(f[0], 0.0, kMaxCourseDeg, m.cog_true_deg));
+      c.informative(opt_decimal_in(f[1], 0.0, kMaxCourseDeg, m.cog_mag_deg));
+      kn_field = f[2];
+      kmh_field = f[3];
+      c.extra(f, 4);
     } else {
-      c.informative(opt_decimal_in(f[2], 0.0, kMaxCourseDeg, m.cog_mag_deg));
+      // Unit letters are checked when present (some receivers leave them empty).
+      if (!(f[1].empty() || f[1] == "T") || !(f[5].empty() || f[5] == "N") || !(f[7].empty() || f[7] == "K"))
+        c(Error::bad_field);
+      c(opt_decimal_in(f[0], 0.0, kMaxCourseDeg, m.cog_true_deg));
+      if (!(f[3].empty() || f[3] == "M")) {
+        c.informative(Error::bad_field);
+      } else {
+        c.informative(opt_decimal_in(f[2], 0.0, kMaxCourseDeg, m.cog_mag_deg));
+      }
+      c.informative(opt_char(f[8], detail::kFaaModes, m.mode));
+      kn_field = f[4];
+      kmh_field = f[6];
+      c.extra(f, 9);
     }
-    c.informative(opt_char(f[8], detail::kFaaModes, m.mode));
-    kn_field = f[4];
-    kmh_field = f[6];
-    c.extra(f, 9);
-  }
-  // Speed from knots, else from km/h (both validated when present).
-  double kmh = -1.0;  // < 0: absent
-  if (!kmh_field.empty() && !(parse_decimal(kmh_field, kmh) && kmh >= 0.0 && kmh <= kMaxSpeedKmh)) {
-    c(Error::bad_field);
-    kmh = -1.0;
-  }
-  c(opt_decimal_in(kn_field, 0.0, kMaxSpeedKn, m.sog_mps));
-  if (m.sog_mps) *m.sog_mps *= kKnotToMps;
-  else if (kmh >= 0.0) m.sog_mps = kmh * kKmhToMps;
-  if (c.e != Error::none) m = VtgMessage{};
-  else m.informative_dropped = c.dropped;
-  return c.e;
+    // Speed from knots, else from km/h (both validated when present).
+    double kmh = -1.0;  // < 0: absent
+    if (!kmh_field.empty() && !(parse_decimal(kmh_field, kmh) && kmh >= 0.0 && kmh <= kMaxSpeedKmh)) {
+      c(Error::bad_field);
+      kmh = -1.0;
+    }
+    c(opt_decimal_in(kn_field, 0.0, kMaxSpeedKn, m.sog_mps));
+    if (m.sog_mps) *m.sog_mps *= kKnotToMps;
+    else if (kmh >= 0.0) m.sog_mps = kmh * kKmhToMps;
+  });
 }
 
 /// $--GLL,lat,N,lon,E,utc,status,mode   (4 fields: NMEA 1.x; 6: 2.0; 7: 2.3 with the mode)
 inline Error parse_gll(const Sentence& s, GllMessage& m) {
-  Fields f;
-  if (Error e = detail::split_min(s, f, 4); e != Error::none) return e;
-  detail::FieldCheck c;
-  m = GllMessage{};
-  c(opt_lat_lon(f[0], f[1], true, m.lat_deg));
-  c(opt_lat_lon(f[2], f[3], false, m.lon_deg));
-  c(opt_utc(f[4], m.utc_s));
-  c(opt_char(f[5], "AV", m.status));
-  c.informative(opt_char(f[6], detail::kFaaModes, m.mode));
-  c.extra(f, 7);
-  if (c.e != Error::none) m = GllMessage{};
-  else m.informative_dropped = c.dropped;
-  return c.e;
+  return detail::parse_checked(s, 4, m, [&m](const Fields& f, detail::FieldCheck& c) {
+    c(opt_lat_lon(f[0], f[1], true, m.lat_deg));
+    c(opt_lat_lon(f[2], f[3], false, m.lon_deg));
+    c(opt_utc(f[4], m.utc_s));
+    c(opt_char(f[5], "AV", m.status));
+    c.informative(opt_char(f[6], detail::kFaaModes, m.mode));
+    c.extra(f, 7);
+  });
 }
 
 /// $--GSA,sel,fix,prn x12,pdop,hdop,vdop[,system_id (NMEA 4.11) or a receiver's own values]
 inline Error parse_gsa(const Sentence& s, GsaMessage& m) {
-  Fields f;
-  if (Error e = detail::split_min(s, f, 17); e != Error::none) return e;
-  detail::FieldCheck c;
-  m = GsaMessage{};
-  c.informative(opt_char(f[0], "MA", m.selection));
-  c(opt_uint(f[1], 3, m.fix_type));
-  if (m.fix_type && *m.fix_type < 1) c(Error::bad_field);
-  for (std::size_t i = 2; i < 14; ++i) {
-    std::optional<int> prn;
-    c.informative(opt_uint(f[i], 999, prn));
-    if (prn) ++m.num_prns;
-  }
-  c(opt_decimal_in(f[14], 0.0, kMaxDop, m.pdop));
-  c(opt_decimal_in(f[15], 0.0, kMaxDop, m.hdop));
-  c(opt_decimal_in(f[16], 0.0, kMaxDop, m.vdop));
-  std::uint8_t unknown = 0;
-  for (std::size_t i = 17; i < f.size(); ++i) {
-    if (f[i].empty()) continue;
-    std::optional<int> id;
-    if (i == 17 && opt_uint(f[i], kMaxSystemId, id) == Error::none && *id >= kMinSystemId) {
-      m.system_id = id;
-    } else if (unknown < 255) {
-      ++unknown;
+  return detail::parse_checked(s, 17, m, [&m](const Fields& f, detail::FieldCheck& c) {
+    c.informative(opt_char(f[0], "MA", m.selection));
+    c(opt_uint(f[1], 3, m.fix_type));
+    if (m.fix_type && *m.fix_type < 1) c(Error::bad_field);
+    for (std::size_t i = 2; i < 14; ++i) {
+      std::optional<int> prn;
+      c.informative(opt_uint(f[i], 999, prn));
+      if (prn) ++m.num_prns;
     }
-  }
-  if (c.e != Error::none) {
-    m = GsaMessage{};
-  } else {
-    m.informative_dropped = c.dropped;
+    c(opt_decimal_in(f[14], 0.0, kMaxDop, m.pdop));
+    c(opt_decimal_in(f[15], 0.0, kMaxDop, m.hdop));
+    c(opt_decimal_in(f[16], 0.0, kMaxDop, m.vdop));
+    std::uint8_t unknown = 0;
+    for (std::size_t i = 17; i < f.size(); ++i) {
+      if (f[i].empty()) continue;
+      std::optional<int> id;
+      if (i == 17 && opt_uint(f[i], kMaxSystemId, id) == Error::none && *id >= kMinSystemId) {
+        m.system_id = id;
+      } else if (unknown < 255) {
+        ++unknown;
+      }
+    }
     m.unknown_trailing = unknown;
-  }
-  return c.e;
+  });
 }
 
 /// $--GST,utc,rms,std_major,std_minor,orient,std_lat,std_lon,std_alt

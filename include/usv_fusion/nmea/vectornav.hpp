@@ -1,7 +1,7 @@
 #pragma once
 // VectorNav ASCII output: $VNYMR (yaw/pitch/roll, mag, accel, gyro) and $VNIMU (mag, accel,
 // gyro, temperature, pressure). Values as sent, in the sensor's FRD body frame; frd_to_flu()
-// (frames.hpp) is the one place that converts to the FLU body frame (DESIGN.md, Conventions).
+// (frames.hpp) is the one place that converts to the FLU body frame (docs/design.md, Frames).
 #include <Eigen/Core>
 
 #include <usv_fusion/core/frames.hpp>

@@ -11,25 +11,22 @@
 
 namespace usv_fusion {
 
+/// One line per counter group (kOutcomes, then kEvents, of the group): "engine: gps fixes used 12, ...".
 inline void write_engine_counters(std::ostream& os, const EngineCounters& c) {
-  os << "engine: imu used " << c.imu_used << ", rejected " << c.imu_rejected << ", implausible " << c.imu_implausible
-     << "\n"
-     << "engine: gps fixes used " << c.gps_used << ", no fix " << c.gps_no_fix << ", not measured (estimated, "
-     << "manual, simulated) " << c.gps_not_measured << ", low quality " << c.gps_low_quality
-     << ", redundant (same epoch) " << c.gps_redundant << ", gated " << c.gps_gated << ", implausible "
-     << c.gps_implausible << ", resets " << c.gps_resets << "\n"
-     << "engine: gps velocity used " << c.velocity_used << ", unusable " << c.velocity_unusable << ", not measured "
-     << c.velocity_not_measured << ", redundant " << c.velocity_redundant << ", gated " << c.velocity_gated
-     << ", implausible " << c.velocity_implausible << ", resets " << c.velocity_resets << "\n"
-     << "engine: gst received " << c.gst_received << "; compass used " << c.compass_used << ", redundant "
-     << c.compass_redundant << ", gated " << c.compass_gated << ", resets " << c.compass_resets << "\n"
-     << "engine: before initialisation " << c.waiting_for_init << ", out of order " << c.out_of_order
-     << ", time suspect " << c.time_suspect << ", non-finite " << c.non_finite << ", filter faults "
-     << c.filter_faults << "\n"
-     << "engine: initialisations " << c.initialisations << ", time jumps bridged " << c.time_jumps
-     << ", time resets " << c.time_resets << ", gap re-initialisations " << c.gap_reinits
-     << ", fault re-initialisations " << c.fault_reinits << ", resets refused " << c.resets_refused
-     << ", late-fusion faults " << c.late_faults << "\n";
+  for (std::size_t g = 0; g < static_cast<std::size_t>(CounterGroup::count_); ++g) {
+    const auto group = static_cast<CounterGroup>(g);
+    os << "engine:";
+    if (*to_string(group)) os << " " << to_string(group);
+    const char* sep = " ";
+    auto item = [&](const CounterInfo& k) {
+      if (k.group != group) return;
+      os << sep << k.label << " " << c.*k.field;
+      sep = ", ";
+    };
+    for (const CounterInfo& k : kOutcomes) item(k);
+    for (const CounterInfo& k : kEvents) item(k);
+    os << "\n";
+  }
 }
 
 inline void write_decoder_counters(std::ostream& os, const nmea::DecodeCounters& c) {

@@ -27,9 +27,10 @@
 #include <system_error>
 #include <variant>
 
+#include "usv_fusion/core/time_grid.hpp"
 #include "usv_fusion/engine.hpp"
-#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
+#include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/replay/pipeline.hpp"
 
 namespace usv_fusion {
@@ -118,7 +119,7 @@ template <class Engine> class Replay {
  public:
   /// Throws std::invalid_argument for a rate outside [kMinReplayRateHz, kMaxReplayRateHz].
   Replay(Engine& engine, double rate_hz, nmea::DecodeOptions options = {})
-      : engine_(engine), period_(checked_period(rate_hz)), jump_s_(engine.config().timing.jump_s), decoder_(options) {}
+      : engine_(engine), grid_(checked_rate(rate_hz)), jump_s_(engine.config().timing.jump_s), decoder_(options) {}
 
   template <class OnState> void feed(double t, std::string_view sentence, OnState&& on_state) {
     feed(t, sentence, on_state, [](const SensorSample&) {});
@@ -166,10 +167,10 @@ template <class Engine> class Replay {
   const SourceMismatch& first_source_mismatch() const { return first_mismatch_; }
 
  private:
-  static double checked_period(double rate_hz) {
+  static double checked_rate(double rate_hz) {
     if (!(rate_hz >= kMinReplayRateHz && rate_hz <= kMaxReplayRateHz))
       throw std::invalid_argument("Replay: the output rate must be in [0.001, 1000] Hz");
-    return 1.0 / rate_hz;
+    return rate_hz;
   }
 
   /// Everything a log line needs before the engine: its checks and its decoding. Uses only the
@@ -266,7 +267,7 @@ template <class Engine> class Replay {
   }
 
   /// Grid index of the first grid time at or after x (|x| <= kMaxReplayTimeS, so it fits).
-  std::int64_t index_at_or_after(double x) const { return static_cast<std::int64_t>(std::ceil(x / period_ - 1e-9)); }
+  std::int64_t index_at_or_after(double x) const { return grid_.at_or_after(x); }
 
   /// Emits the grid times before t for which the engine has a state.
   template <class OnState> void emit_until(double t, OnState& on_state) {
@@ -290,9 +291,9 @@ template <class Engine> class Replay {
       next_k_ = std::max(next_k_, k);
       if (next_k_ <= last_k_) return;
     }
-    if (static_cast<double>(next_k_) * period_ < t) engine_.settle();  // a row to emit: late fixes replayed once
+    if (grid_.time(next_k_) < t) engine_.settle();  // a row to emit: late fixes replayed once
     for (;;) {
-      const double tk = static_cast<double>(next_k_) * period_;
+      const double tk = grid_.time(next_k_);
       if (!(tk < t)) break;
       const NavState s = engine_.state_at(tk);  // tk within 1e-9 s before the engine: its state()
       if (!s.valid() || (tk > now && s.t != tk)) {  // stale beyond the horizon, or a fault: so are the later ones
@@ -309,7 +310,7 @@ template <class Engine> class Replay {
   }
 
   Engine& engine_;
-  double period_;
+  TimeGrid grid_;
   double jump_s_;
   nmea::SampleDecoder decoder_;
   ReplayCounters counters_;

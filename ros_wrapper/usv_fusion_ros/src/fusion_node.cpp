@@ -14,16 +14,6 @@ namespace {
 
 constexpr const char* kInputNames[FusionNode::kNumInputs] = {"fix", "vel", "heading", "imu/data", "nmea_sentence"};
 
-// The engine's sample outcomes by name, in SampleOutcome order (engine/counters.hpp).
-constexpr const char* kOutcomeNames[] = {
-    "imu_used",          "imu_rejected",      "imu_implausible",      "gps_used",           "gps_no_fix",
-    "gps_not_measured",  "gps_low_quality",   "gps_redundant",        "gps_gated",          "gps_implausible",
-    "velocity_used",     "velocity_unusable", "velocity_not_measured", "velocity_redundant", "velocity_gated",
-    "velocity_implausible", "gst_received",   "compass_used",         "compass_redundant",  "compass_gated",
-    "waiting_for_init",  "out_of_order",      "time_suspect",         "non_finite",         "filter_faults"};
-static_assert(sizeof(kOutcomeNames) / sizeof(kOutcomeNames[0]) == usv_fusion::kNumSampleOutcomes,
-              "a name for every SampleOutcome");
-
 // roscpp's subscriber queues. The callbacks run inline, so a queue holds at most the message being
 // handled; a backlog waits in the socket. Sized as a second of each sensor all the same.
 constexpr std::uint32_t kImuQueue = 1000;
@@ -58,7 +48,8 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       settings_(load(pnh_)),
       engine_(settings_.engine),
       decoder_(usv_fusion::nmea::DecodeOptions{settings_.node.nmea_lenient_checksum}),
-      mounts_(tf_buffer_, settings_.node.frames.base) {
+      mounts_(tf_buffer_, settings_.node.frames.base),
+      grid_(settings_.node.frequency) {
   publish_config(pnh_, engine_.config());
   const auto& c = engine_.config();
   ROS_INFO("usv_fusion_node: odom frame '%s', base frame '%s', %.1f Hz, tf %s, heading convention %s, ENU origin %s",
@@ -228,14 +219,14 @@ void FusionNode::maybe_publish() {
   if (!engine_.initialised()) return;
   const double t = engine_.time();
   if (have_tick_ && t < last_published_t_) have_tick_ = false;  // the engine's time went back (new time base)
-  if (have_tick_ && t < static_cast<double>(next_tick_) / p_.frequency - 1e-9) return;
+  if (have_tick_ && grid_.interval(t) < next_tick_) return;
   engine_.settle();  // late fixes replayed into the engine once, not per read
   const usv_fusion::NavState s = engine_.state();
   if (!s.valid()) return;
   publish(s);
   have_tick_ = true;
   last_published_t_ = t;
-  next_tick_ = static_cast<long long>(std::floor(t * p_.frequency + 1e-6)) + 1;
+  next_tick_ = grid_.interval(t) + 1;
 }
 
 void FusionNode::publish(const usv_fusion::NavState& s) {
@@ -362,18 +353,8 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   add(f, "callbacks_not_run", inline_queue_.not_run());
   // The engine's counters: every sample it was given is in exactly one of the first group.
   add(f, "samples", k.samples());
-  for (std::size_t i = 0; i < usv_fusion::kNumSampleOutcomes; ++i)
-    add(f, kOutcomeNames[i], k[static_cast<usv_fusion::SampleOutcome>(i)]);
-  add(f, "gps_resets", k.gps_resets);
-  add(f, "velocity_resets", k.velocity_resets);
-  add(f, "compass_resets", k.compass_resets);
-  add(f, "resets_refused", k.resets_refused);
-  add(f, "time_jumps", k.time_jumps);
-  add(f, "time_resets", k.time_resets);
-  add(f, "gap_reinits", k.gap_reinits);
-  add(f, "fault_reinits", k.fault_reinits);
-  add(f, "late_faults", k.late_faults);
-  add(f, "initialisations", k.initialisations);
+  for (const usv_fusion::CounterInfo& c : usv_fusion::kOutcomes) add(f, c.name, k.*c.field);
+  for (const usv_fusion::CounterInfo& c : usv_fusion::kEvents) add(f, c.name, k.*c.field);
   dropped_at_last_report_ = k.out_of_order + k.time_suspect;
   out.status.push_back(f);
 

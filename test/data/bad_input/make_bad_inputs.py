@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the regression logs of test/data/bad_input/ (issue 10 at the program level).
+"""Writes the regression logs of test/data/bad_input/ (bad input at the program level).
 
 Every log is one synthetic boat run with one kind of damage. The boat goes due East at 2 m/s
 from 50.8 N, 1.3 W (the truth: east = 2 m/s * (t - t_origin), north = 0, heading 090), with

@@ -1,4 +1,4 @@
-//! Peer benchmark (issue 13): the crates.io `nmea` crate on a file of NMEA sentences.
+//! Peer benchmark: the crates.io `nmea` crate on a file of NMEA sentences.
 //!     usv_peer_nmea FILE REPETITIONS
 //! Each repetition splits the file into lines and calls nmea::parse_str on every line, over and
 //! over for at least 0.3 s of this process's CPU time, and records sentences per CPU second (as

@@ -102,7 +102,7 @@ struct UkfConfig {
   double alpha = 1.0;   // Merwe scaled sigma points; alpha 1, kappa 0: lambda = 0, no negative weights (filter/sigma_points.hpp)
   double beta = 2.0;
   double kappa = 0.0;
-  int covariance_interval = 5;  // predicts per factorisation of P (filter/ukf.hpp); 5: every 0.5 s of 0.1 s IMU batches (issue 13)
+  int covariance_interval = 5;  // predicts per factorisation of P (filter/ukf.hpp); 5: every 0.5 s of 0.1 s IMU batches
 };
 
 struct EngineConfig {

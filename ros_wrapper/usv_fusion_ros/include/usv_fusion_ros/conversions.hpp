@@ -190,7 +190,8 @@ inline void body_velocity(const usv_fusion::NavState& s, Eigen::Vector2d& v_body
   J << c, sn, v_body.y(),  //
       -sn, c, -v_body.x();
   Eigen::Matrix3d P;  // covariance of [ve, vn, yaw]
-  const int idx[3] = {2, 3, 4};
+  using L = usv_fusion::NavLayout;
+  const int idx[3] = {L::VX, L::VY, L::THETA};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) P(i, j) = s.covariance(idx[i], idx[j]);
   cov = J * P * J.transpose();
@@ -208,13 +209,16 @@ inline void to_odometry(const usv_fusion::NavState& s, const ros::Time& stamp, c
   o.pose.pose.position.y = s.north_m;
   o.pose.pose.position.z = 0.0;
   o.pose.pose.orientation = yaw_quaternion(s.yaw_rad);
-  // Row-major 6x6 over (x, y, z, roll, pitch, yaw); the state is [px, py, vx, vy, theta].
+  // Row-major 6x6 over (x, y, z, roll, pitch, yaw): the nav block's position and heading; z, roll
+  // and pitch are not estimated.
   auto& pc = o.pose.covariance;
   pc.fill(0.0);
-  const int pose_idx[6] = {0, 1, -1, -1, -1, 4};
+  using L = usv_fusion::NavLayout;
+  constexpr int kNone = -1;
+  const int pose_idx[6] = {L::PX, L::PY, kNone, kNone, kNone, L::THETA};
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) {
-      if (pose_idx[i] >= 0 && pose_idx[j] >= 0) pc[6 * i + j] = s.covariance(pose_idx[i], pose_idx[j]);
+      if (pose_idx[i] != kNone && pose_idx[j] != kNone) pc[6 * i + j] = s.covariance(pose_idx[i], pose_idx[j]);
     }
   pc[6 * 2 + 2] = pc[6 * 3 + 3] = pc[6 * 4 + 4] = kUnknownVariance;
 
@@ -259,8 +263,9 @@ inline void to_navsatfix(const usv_fusion::NavState& s, const ros::Time& stamp, 
   m.latitude = s.lat_deg;
   m.longitude = s.lon_deg;
   m.altitude = std::numeric_limits<double>::quiet_NaN();
-  m.position_covariance = {s.covariance(0, 0), s.covariance(0, 1), 0.0,  //
-                           s.covariance(1, 0), s.covariance(1, 1), 0.0,  //
+  const Eigen::Matrix2d pc = usv_fusion::NavLayout::position.cov(s.covariance);  // east, north
+  m.position_covariance = {pc(0, 0), pc(0, 1), 0.0,  //
+                           pc(1, 0), pc(1, 1), 0.0,  //
                            0.0, 0.0, kUnknownVariance};
   m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_KNOWN;
 }

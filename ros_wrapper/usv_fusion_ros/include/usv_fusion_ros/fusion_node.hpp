@@ -28,6 +28,7 @@
 #include <optional>
 #include <string>
 
+#include <usv_fusion/core/time_grid.hpp>
 #include <usv_fusion/engine.hpp>
 #include <usv_fusion/nmea/decoder.hpp>
 
@@ -116,9 +117,10 @@ class FusionNode {
   std::uint64_t published_ = 0;
   std::uint64_t dropped_at_last_report_ = 0;  // out_of_order + time_suspect at the last diagnostics
 
-  // Output grid: publish when the engine's time reaches next_tick_ / frequency.
+  // Output grid: publish when the engine's time reaches grid point next_tick_.
+  usv_fusion::TimeGrid grid_;  // at ~frequency
   bool have_tick_ = false;
-  long long next_tick_ = 0;
+  std::int64_t next_tick_ = 0;
   double last_published_t_ = 0.0;
 
   // The last IMU yaw rate in the base frame (the NavState carries no rate) and its variance.

@@ -1,5 +1,5 @@
 #pragma once
-// The "at sea" Monte Carlo (issue 9): per seed, an at-sea world drawn by sim::at_sea_config, run
+// The "at sea" Monte Carlo: per seed, an at-sea world drawn by sim::at_sea_config, run
 // through the product's own path (Simulator -> timestamped sentences -> Replay -> FusionEngine,
 // eval/scenario_run.hpp), scored against the truth, and checked against the criteria the engine
 // must meet:

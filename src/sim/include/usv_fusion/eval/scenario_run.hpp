@@ -12,10 +12,10 @@
 #include <string_view>
 #include <vector>
 
-#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/engine/config/presets.hpp"
 #include "usv_fusion/eval/metrics.hpp"
+#include "usv_fusion/filter/ekf.hpp"
 #include "usv_fusion/replay/replay.hpp"
 #include "usv_fusion/sim/simulator.hpp"
 

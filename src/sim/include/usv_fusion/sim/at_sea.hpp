@@ -1,5 +1,5 @@
 #pragma once
-// "At sea" (issue 9): the effects a small USV meets in the Solent, each switchable on its own,
+// "At sea": the effects a small USV meets in the Solent, each switchable on its own,
 // and a SimConfig drawn per seed with every parameter inside documented ranges
 // (docs/scenarios.md, "At sea"). Deterministic per seed; every parameter is drawn for every
 // seed in a fixed order whatever the effects, so switching one effect off leaves the others'
@@ -128,7 +128,7 @@ struct Range {
   bool contains(double v) const { return v >= lo && v <= hi; }
 };
 
-/// The ranges of every at-sea parameter (issue 9 where it gives one; ours, documented in
+/// The ranges of every at-sea parameter (the Solent's where they are known; ours, documented in
 /// docs/scenarios.md, where it does not).
 struct AtSeaRanges {
   // Waves: kWaveComponents sinusoids per degree of freedom; the amplitude is that of the

@@ -1,6 +1,6 @@
 #pragma once
 // The paper's two scenarios (Section V, Figs. 6 and 10) in real coordinates, on water in the
-// Solent, UK, and a survey pattern off the Isle of Wight (issue 9). Waypoints were placed from
+// Solent, UK, and a survey pattern off the Isle of Wight. Waypoints were placed from
 // chart knowledge to about +-200 m and are documented in docs/scenarios.md; they are for
 // simulation only, not for navigation.
 #include <string>
@@ -55,7 +55,7 @@ inline Scenario scenario2() {
 
 inline std::vector<Scenario> paper_scenarios() { return {scenario1(), scenario2()}; }
 
-/// Survey (issue 9): a 30-minute lawn-mower pattern in Sandown Bay, off the Isle of Wight's east
+/// Survey: a 30-minute lawn-mower pattern in Sandown Bay, off the Isle of Wight's east
 /// coast, on open water 1.4-2.5 km from the shore. Six north-south lines of 850 m, 0.00141 deg of
 /// longitude (99.7 m) apart, run alternately north and south at 3 m/s (5.8 kn), joined by two
 /// 90-degree turns at 4 deg/s (radius 43 m, lateral acceleration 0.21 m/s^2).

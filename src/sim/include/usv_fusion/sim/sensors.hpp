@@ -212,7 +212,7 @@ class CompassModel {
       : p_(p), rng_(seed, RngStream::compass), markov_rng_(seed, RngStream::compass_markov),
         disturbance_(p.markov_sigma_deg, p.markov_tau_s, markov_rng_) {}
 
-  /// true = magnetic + deviation + variation (DESIGN.md), so the sensor heading is
+  /// true = magnetic + deviation + variation (docs/design.md, Headings), so the sensor heading is
   /// true - deviation - variation, plus bias, disturbance, heeling error and noise.
   /// dt: time since the previous reading (drives the disturbance).
   CompassMeasurement measure(const HullState& h, double dt) {
