@@ -65,32 +65,39 @@ void print_table(const std::vector<std::pair<std::string, eval::AtSeaStudy>>& ro
 
 void print_criteria(const eval::AtSeaStudy& s, const eval::AtSeaCriteria& c) {
   std::printf("\nCriteria on \"%s\", per seed:\n", s.effects.to_string().c_str());
-  std::printf("| seed | roll amp deg | current m/s | GM sigma m / tau s | latency s | floor m | raw GPS m | fused m | NEES "
-              "| raw compass deg | fused hdg deg | resets | fused<=floor | NEES in [%.0f,%.0f] | hdg<=%.2f raw | fused<=GPS | no resets |\n",
+  std::printf("| seed | roll amp deg | current m/s | GM sigma m / tau s | latency s | floor m | raw GPS m | fused m "
+              "| optimal m | NEES | raw compass deg | fused hdg deg | resets | fused<=floor | NEES in [%.0f,%.0f] "
+              "| hdg<=%.2f raw | fused<=GPS | no resets |\n",
               c.nees_min, c.nees_max, c.heading_ratio_max);
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& x : s.seeds) {
     const eval::AtSeaChecks k = eval::check(x, c);
-    std::printf("| %llu | %.1f | %.2f | %.2f / %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %llu | %s | %s | %s | %s | %s |\n",
+    std::printf("| %llu | %.1f | %.2f | %.2f / %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %llu "
+                "| %s | %s | %s | %s | %s |\n",
                 static_cast<unsigned long long>(x.seed), x.roll_amplitude_deg, x.current_mps, x.gps_markov_sigma_m,
-                x.gps_markov_tau_s, x.gps_latency_s, x.floor_m, x.raw_gps_m, x.pos_m, x.nees_pos, x.raw_compass_deg,
+                x.gps_markov_tau_s, x.gps_latency_s, x.floor_m, x.raw_gps_m, x.pos_m, x.bound_m, x.nees_pos, x.raw_compass_deg,
                 x.hdg_deg, static_cast<unsigned long long>(x.resets), verdict(k.pos_within_floor), verdict(k.nees_in_range),
                 verdict(k.heading_reduced), verdict(k.not_worse_than_gps), verdict(k.no_resets));
   }
   const int n = static_cast<int>(s.seeds.size());
-  const eval::AtSeaChecks all = s.all_seeds(c);
+  const eval::AtSeaChecks v = s.verdicts(c);
   const auto nees = s.over([](const eval::AtSeaSeed& x) { return x.nees_pos; });
-  std::printf("\n| criterion (every seed) | seeds passing | verdict |\n|---|---|---|\n");
-  std::printf("| 1. fused position RMSE <= RMS of the GPS error's correlated part | %d/%d | %s |\n",
-              s.passing(&eval::AtSeaChecks::pos_within_floor, c), n, verdict(all.pos_within_floor));
-  std::printf("| 2. mean position NEES in [%.0f, %.0f] (mean over seeds %.2f) | %d/%d | %s |\n", c.nees_min, c.nees_max,
-              nees.mean(), s.passing(&eval::AtSeaChecks::nees_in_range, c), n, verdict(all.nees_in_range));
-  std::printf("| 3. heading RMSE <= %.2f x raw compass | %d/%d | %s |\n", c.heading_ratio_max,
-              s.passing(&eval::AtSeaChecks::heading_reduced, c), n, verdict(all.heading_reduced));
-  std::printf("| 4. no seed worse than raw GPS | %d/%d | %s |\n", s.passing(&eval::AtSeaChecks::not_worse_than_gps, c), n,
-              verdict(all.not_worse_than_gps));
-  std::printf("| 5. no resets | %d/%d | %s |\n", s.passing(&eval::AtSeaChecks::no_resets, c), n, verdict(all.no_resets));
-  std::printf("%s: %s\n", s.scenario.c_str(), all.all() ? "ALL CRITERIA PASS" : "CRITERIA NOT MET");
+  const auto fused = s.over([](const eval::AtSeaSeed& x) { return x.pos_over_floor(); });
+  const auto bound = s.over([](const eval::AtSeaSeed& x) { return x.bound_over_floor(); });
+  std::printf("\n| criterion | measured | per seed | verdict |\n|---|---|---|---|\n");
+  std::printf("| 1. mean fused position RMSE / floor <= %.2f x the optimal filter's (the information bound) "
+              "| %.2f against %.2f | at or below the floor: fused %d/%d, optimal filter %d/%d | %s |\n",
+              c.bound_margin, fused.mean(), bound.mean(), s.passing(&eval::AtSeaChecks::pos_within_floor, c), n,
+              s.bound_within_floor(), n, verdict(v.pos_within_floor));
+  std::printf("| 2. mean position NEES over seeds in [%.0f, %.0f] | %.2f | in range %d/%d | %s |\n", c.nees_min,
+              c.nees_max, nees.mean(), s.passing(&eval::AtSeaChecks::nees_in_range, c), n, verdict(v.nees_in_range));
+  std::printf("| 3. heading RMSE <= %.2f x raw compass, every seed | | %d/%d | %s |\n", c.heading_ratio_max,
+              s.passing(&eval::AtSeaChecks::heading_reduced, c), n, verdict(v.heading_reduced));
+  std::printf("| 4. no seed worse than raw GPS | | %d/%d | %s |\n",
+              s.passing(&eval::AtSeaChecks::not_worse_than_gps, c), n, verdict(v.not_worse_than_gps));
+  std::printf("| 5. no resets, every seed | | %d/%d | %s |\n", s.passing(&eval::AtSeaChecks::no_resets, c), n,
+              verdict(v.no_resets));
+  std::printf("%s: %s\n", s.scenario.c_str(), v.all() ? "ALL CRITERIA PASS" : "CRITERIA NOT MET");
 }
 
 void write_log(const std::string& path, const sim::Scenario& sc, const sim::AtSeaEffects& fx, std::uint64_t seed,
@@ -151,7 +158,7 @@ static int program_main(int argc, char** argv) {
   std::vector<eval::AblationRow> rows;
   try {
     if (!effects.empty()) rows.push_back({"", sim::AtSeaEffects::parse(effects)});
-    else rows = eval::issue9_ablation();
+    else rows = eval::ablation_rows();
   } catch (const std::exception& e) {
     std::cerr << "at_sea_study: " << e.what() << "\n";
     return 2;

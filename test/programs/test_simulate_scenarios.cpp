@@ -79,7 +79,11 @@ TEST(SectionV, SimulateScenariosWritesTheContractedFolder) {
       const int pass = s["criteria"][c]["seeds_passing"].get<int>();
       EXPECT_TRUE(pass >= 0 && pass <= 2);
       EXPECT_EQ(s["criteria"][c]["every_seed"].get<bool>(), pass == 2);
+      ASSERT_TRUE(s["criteria"][c].contains("verdict")) << sc << "." << c;
     }
+    // Criterion 1's bound: the optimal filter on the same seeds' errors, below the floor on average.
+    EXPECT_GT(s["optimal_over_floor"]["mean"].get<double>(), 0.5) << sc;
+    EXPECT_LT(s["optimal_over_floor"]["mean"].get<double>(), 1.0) << sc;
     for (const char* k : {"fused_over_floor", "nees_pos", "heading_over_raw_compass", "fused_over_raw_gps"}) {
       ASSERT_TRUE(s.contains(k)) << sc << "." << k;
       EXPECT_GT(s[k]["mean"].get<double>(), 0.0) << sc << "." << k;
@@ -92,6 +96,6 @@ TEST(SectionV, SimulateScenariosWritesTheContractedFolder) {
   std::ifstream md(out / "summary.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("# At sea: the five criteria"), std::string::npos);
-  EXPECT_NE(text.find("1. fused position RMSE <= RMS of the GPS error's correlated part"), std::string::npos);
+  EXPECT_NE(text.find("1. mean fused position RMSE / floor <= 1.10 x the optimal filter's"), std::string::npos);
   fs::remove_all(out);
 }

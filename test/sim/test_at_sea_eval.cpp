@@ -9,8 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "usv_fusion/eval/at_sea.hpp"
@@ -120,6 +122,93 @@ TEST(AtSeaEval, TheFiveCriteriaDecideAsWritten) {
   EXPECT_EQ(eval::resets_of(k), 21u);
 }
 
+// The study's verdicts: criteria 1 and 2 on the means over the seeds (criterion 1 against the
+// optimal filter's mean), 3 to 5 on every seed.
+TEST(AtSeaEval, VerdictsJudgeTheMeansAgainstTheBound) {
+  eval::AtSeaSeed a;
+  a.floor_m = 1.6, a.raw_gps_m = 2.4, a.raw_compass_deg = 1.4, a.hdg_deg = 0.7, a.nees_pos = 2.0;
+  eval::AtSeaStudy st;
+  for (double fused : {1.40, 1.50, 1.70}) {  // one seed above its floor
+    a.pos_m = fused;
+    a.bound_m = 1.40;
+    st.seeds.push_back(a);
+  }
+  EXPECT_FALSE(st.all_seeds().pos_within_floor);
+  EXPECT_TRUE(st.verdicts().pos_within_floor);  // mean fused/floor 0.9375 <= 1.10 x 0.875
+  for (auto& x : st.seeds) x.bound_m = 1.2;     // a bound the fused track is more than 10 % above
+  EXPECT_FALSE(st.verdicts().pos_within_floor);
+  st.seeds[0].nees_pos = 0.9;  // one conservative seed: the mean decides
+  EXPECT_FALSE(st.all_seeds().nees_in_range);
+  EXPECT_TRUE(st.verdicts().nees_in_range);
+  st.seeds[1].resets = 1;  // every seed
+  EXPECT_FALSE(st.verdicts().no_resets);
+  for (auto& x : st.seeds) x.floor_m = 0.0;  // white GPS error: no floor, no verdict on it
+  EXPECT_FALSE(st.verdicts().pos_within_floor);
+}
+
+// The optimal filter's scalar recursion against the same two-state Kalman filter written with
+// matrices, on random errors: equal to rounding.
+TEST(AtSeaEval, OptimalFilterIsTheTwoStateKalmanFilter) {
+  sim::GpsParams p;
+  p.markov_sigma_m = 1.3, p.markov_tau_s = 90.0, p.sigma_per_axis_m = 1.0, p.sigma_velocity_mps = 0.1;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::vector<sim::GpsErrorSample> epochs;
+  Eigen::Vector2d g(1.3 * n01(rng), 1.3 * n01(rng));
+  for (int k = 0; k < 1500; ++k) {
+    const double phi = std::exp(-1.0 / 90.0);
+    if (k) g = phi * g + 1.3 * std::sqrt(1 - phi * phi) * Eigen::Vector2d(n01(rng), n01(rng));
+    sim::GpsErrorSample e;
+    e.t_fix = k;
+    e.hdop = 1.0 + 0.1 * (k % 4);
+    e.markov_en = g;
+    e.white_en = e.hdop * Eigen::Vector2d(n01(rng), n01(rng));
+    e.vel_white_en = 0.1 * Eigen::Vector2d(n01(rng), n01(rng));
+    e.has_position = k % 97 != 50;  // a few no-fix epochs
+    epochs.push_back(e);
+  }
+  double sum = 0;
+  std::size_t n = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    Eigen::Vector2d x = Eigen::Vector2d::Zero();  // [e, g_hat]
+    Eigen::Matrix2d P;
+    double t_last = 0, v = 0;
+    bool first = true;
+    const Eigen::RowVector2d H(1, 1);
+    for (const auto& e : epochs) {
+      if (!e.has_position) continue;
+      const double sw = e.hdop;
+      if (first) {
+        x << e.markov_en[axis] + e.white_en[axis], 0;
+        P << sw * sw + 1.69, -1.69, -1.69, 1.69;
+        first = false;
+      } else {
+        const double dt = e.t_fix - t_last, phi = std::exp(-dt / 90.0);
+        x[0] += v * dt;
+        Eigen::Matrix2d F;
+        F << 1, 0, 0, phi;
+        x = F * x;
+        Eigen::Matrix2d Q = Eigen::Matrix2d::Zero();
+        Q(0, 0) = 0.01 * dt * dt;
+        Q(1, 1) = 1.69 * (1 - phi * phi);
+        P = F * P * F.transpose() + Q;
+        const double innov = e.markov_en[axis] + e.white_en[axis] - H * x;
+        const double s = (H * P * H.transpose())(0, 0) + sw * sw;
+        const Eigen::Vector2d K = P * H.transpose() / s;
+        x += K * innov;
+        P -= K * H * P;
+      }
+      t_last = e.t_fix;
+      v = e.vel_white_en[axis];
+      sum += x[0] * x[0];
+      if (axis == 0) ++n;
+    }
+  }
+  const double expected = std::sqrt(sum / static_cast<double>(n));
+  EXPECT_NEAR(eval::optimal_position_rmse(epochs, p), expected, 1e-9 * expected);
+  EXPECT_GT(expected, 0.3);  // it does not remove the correlated part
+}
+
 TEST(AtSeaEval, StudyIsDeterministicAndIndependentOfTheThreadCount) {
   const sim::Scenario sc = short_scenario();
   eval::AtSeaOptions o;
@@ -151,7 +240,7 @@ TEST(AtSeaEval, StudyIsDeterministicAndIndependentOfTheThreadCount) {
   EXPECT_EQ(a.all_seeds().heading_reduced, pass == 3);
   EXPECT_EQ(a.total(&eval::AtSeaSeed::fixes_gated), a.seeds[0].fixes_gated + a.seeds[1].fixes_gated + a.seeds[2].fixes_gated);
   // The ablation rows are the issue's.
-  const auto rows = eval::issue9_ablation();
+  const auto rows = eval::ablation_rows();
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].effects, sim::AtSeaEffects::standard());
   EXPECT_FALSE(rows[1].effects.waves);
@@ -170,7 +259,7 @@ TEST(AtSeaEval, AtSeaStudyRunsAndItsLogReplaysThroughFuseLog) {
   const std::string out = run(study.string() + " --seeds 2 --scenario 1 --effects all,-waves --threads 2 2>/dev/null", status);
   ASSERT_EQ(status, 0) << out;
   EXPECT_NE(out.find("## scenario1"), std::string::npos) << out;
-  EXPECT_NE(out.find("1. fused position RMSE <= RMS of the GPS error's correlated part"), std::string::npos) << out;
+  EXPECT_NE(out.find("1. mean fused position RMSE / floor <= 1.10 x the optimal filter's"), std::string::npos) << out;
   EXPECT_NE(out.find("| 1 |"), std::string::npos) << out;  // seed 1's row
   EXPECT_TRUE(out.find("ALL CRITERIA PASS") != std::string::npos || out.find("CRITERIA NOT MET") != std::string::npos);
 

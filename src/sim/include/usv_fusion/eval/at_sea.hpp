@@ -3,20 +3,26 @@
 // through the product's own path (Simulator -> timestamped sentences -> Replay -> FusionEngine,
 // eval/scenario_run.hpp), scored against the truth, and checked against the criteria the engine
 // must meet:
-//   1. fused position RMSE <= the RMS of the GPS error's correlated part (the floor: no filter
-//      can remove it, it is indistinguishable from the motion);
-//   2. mean 2-dof position NEES in [1, 4];
-//   3. fused heading RMSE <= 0.75 x the raw compass's;
-//   4. fused position RMSE <= the raw GPS's (no seed worse than GPS alone);
-//   5. no resets (gated resets to a measurement, or re-initialisations of any kind).
+//   1. fused position RMSE against the floor, the RMS of the GPS error's correlated part (no filter
+//      can remove it, it is indistinguishable from the motion). Whether one seed comes out below the
+//      floor is partly chance: even the optimal filter for each seed's exact error model exceeds it
+//      on some seeds (eval/floor_bound.hpp). So the verdict is on the mean over seeds of fused/floor,
+//      against the optimal filter's mean on the same seeds (the information bound), within
+//      AtSeaCriteria::bound_margin; the per-seed counts of both are reported beside it;
+//   2. the 2-dof position NEES: the verdict on its mean over seeds, in [1, 4] (per seed beside it);
+//   3. fused heading RMSE <= 0.75 x the raw compass's, on every seed;
+//   4. fused position RMSE <= the raw GPS's, on every seed (no seed worse than GPS alone);
+//   5. no resets (gated resets to a measurement, or re-initialisations of any kind), on every seed.
 // Results are in seed order whatever the number of threads.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "usv_fusion/eval/floor_bound.hpp"
 #include "usv_fusion/eval/metrics.hpp"
 #include "usv_fusion/eval/monte_carlo.hpp"
 #include "usv_fusion/eval/scenario_run.hpp"
@@ -27,6 +33,7 @@ namespace usv_fusion::eval {
 struct AtSeaCriteria {
   double nees_min = 1.0, nees_max = 4.0;  // mean 2-dof position NEES (ideal 2)
   double heading_ratio_max = 0.75;        // fused heading RMSE / raw compass RMSE
+  double bound_margin = 1.10;             // mean fused/floor at most this times the optimal filter's
 };
 
 /// One seed's world, raw sensors and fused result.
@@ -35,6 +42,7 @@ struct AtSeaSeed {
   // The GPS error's correlated part (2-D RMS over the emitted fixes) and the raw sensors, each
   // against the truth at the time it refers to.
   double floor_m = 0.0, raw_gps_m = 0.0, raw_vel_mps = 0.0, raw_compass_deg = 0.0;
+  double bound_m = 0.0;  // the optimal filter's position RMSE on the same errors (eval/floor_bound.hpp)
   // The engine (UKF) on its output grid.
   double pos_m = 0.0, vel_mps = 0.0, hdg_deg = 0.0, nees_pos = 0.0, worst_pos_m = 0.0;
   std::uint64_t outputs = 0;
@@ -48,12 +56,16 @@ struct AtSeaSeed {
 
   double pos_over_raw() const { return pos_m / raw_gps_m; }
   double pos_over_floor() const { return floor_m > 0.0 ? pos_m / floor_m : std::numeric_limits<double>::infinity(); }
+  double bound_over_floor() const {
+    return floor_m > 0.0 ? bound_m / floor_m : std::numeric_limits<double>::infinity();
+  }
   double hdg_over_raw() const { return hdg_deg / raw_compass_deg; }
 };
 
-/// Each criterion for one seed (or, in AtSeaStudy::all_seeds, for every seed).
+/// Each criterion for one seed (or, in AtSeaStudy::all_seeds, for every seed; in
+/// AtSeaStudy::verdicts, the study's verdict).
 struct AtSeaChecks {
-  bool pos_within_floor = false;     // 1
+  bool pos_within_floor = false;     // 1 (per seed: at or below the floor)
   bool nees_in_range = false;        // 2
   bool heading_reduced = false;      // 3
   bool not_worse_than_gps = false;   // 4
@@ -63,7 +75,7 @@ struct AtSeaChecks {
 
 inline AtSeaChecks check(const AtSeaSeed& s, const AtSeaCriteria& c = {}) {
   AtSeaChecks k;
-  k.pos_within_floor = s.pos_m <= s.floor_m;
+  k.pos_within_floor = s.pos_m <= s.floor_m;  // a zero floor (white GPS error): nothing is below it
   k.nees_in_range = s.nees_pos >= c.nees_min && s.nees_pos <= c.nees_max;
   k.heading_reduced = s.hdg_deg <= c.heading_ratio_max * s.raw_compass_deg;
   k.not_worse_than_gps = s.pos_m <= s.raw_gps_m;
@@ -80,6 +92,7 @@ inline AtSeaSeed score_at_sea(const RunResult& r, const sim::SimConfig& cfg) {
   AtSeaSeed s;
   s.seed = r.seed;
   s.floor_m = r.gps_floor.n ? r.gps_floor.value() : 0.0;
+  s.bound_m = optimal_position_rmse(r.sim.gps_errors, cfg.gps);
   s.raw_gps_m = r.raw_pos.value();
   s.raw_vel_mps = r.raw_vel.value();
   s.raw_compass_deg = r.raw_hdg.value();
@@ -145,6 +158,24 @@ struct AtSeaStudy {
     for (const auto& x : seeds) n += check(x, c).*which ? 1 : 0;
     return n;
   }
+  /// The study's verdict on each criterion (see the file comment): 1 and 2 on the means over the
+  /// seeds, 3 to 5 on every seed. Criterion 1 fails when there is no floor (white GPS error).
+  AtSeaChecks verdicts(const AtSeaCriteria& c = {}) const {
+    AtSeaChecks k = all_seeds(c);
+    if (seeds.empty()) return k;
+    const Spread fused = over([](const AtSeaSeed& x) { return x.pos_over_floor(); });
+    const Spread bound = over([](const AtSeaSeed& x) { return x.bound_over_floor(); });
+    const Spread nees = over([](const AtSeaSeed& x) { return x.nees_pos; });
+    k.pos_within_floor = std::isfinite(bound.mean()) && fused.mean() <= c.bound_margin * bound.mean();
+    k.nees_in_range = nees.mean() >= c.nees_min && nees.mean() <= c.nees_max;
+    return k;
+  }
+  /// How many seeds the optimal filter keeps at or below the floor (criterion 1's per-seed chance).
+  int bound_within_floor() const {
+    int n = 0;
+    for (const auto& x : seeds) n += x.bound_m <= x.floor_m ? 1 : 0;
+    return n;
+  }
   /// Each criterion holds on every seed.
   AtSeaChecks all_seeds(const AtSeaCriteria& c = {}) const {
     AtSeaChecks k{true, true, true, true, true};
@@ -192,13 +223,13 @@ inline AtSeaStudy run_at_sea(const sim::Scenario& scenario, const sim::AtSeaEffe
   return st;
 }
 
-/// Issue 9's ablation rows: all effects; without waves; without waves, trim and heel; and also
-/// with white GPS error.
+/// The ablation's rows: all effects; without waves; without waves, trim and heel; and also with
+/// white GPS error.
 struct AblationRow {
   const char* label;
   sim::AtSeaEffects effects;
 };
-inline std::vector<AblationRow> issue9_ablation() {
+inline std::vector<AblationRow> ablation_rows() {
   sim::AtSeaEffects all = sim::AtSeaEffects::standard();
   sim::AtSeaEffects no_waves = all;
   no_waves.waves = false;

@@ -119,6 +119,7 @@ struct GpsMeasurement {
   Eigen::Vector2d white_en = Eigen::Vector2d::Zero();   // its white part
   Eigen::Vector2d lever_en = Eigen::Vector2d::Zero();   // antenna - reference point (lever arm)
   Eigen::Vector2d vel_en = Eigen::Vector2d::Zero();     // measured ve, vn
+  Eigen::Vector2d vel_white_en = Eigen::Vector2d::Zero();  // their white error (before the lever arm's motion)
   double sog_mps = 0.0;
   double cog_deg = 0.0;                                 // true, CW from North, [0, 360)
   double alt_msl_m = 0.0;
@@ -158,6 +159,7 @@ class GpsModel {
     m.std_per_axis_m = std::sqrt(s * s + p_.markov_sigma_m * p_.markov_sigma_m);
     m.pos_en = truth.pos_en + m.error_en;
     m.vel_en = truth.vel_en + Eigen::Vector2d(white_.normal(p_.sigma_velocity_mps), white_.normal(p_.sigma_velocity_mps));
+    m.vel_white_en = m.vel_en - truth.vel_en;
     if (!p_.antenna_lever_arm_frd.isZero(0.0)) {  // the antenna moves with the hull's attitude
       const Eigen::Vector3d off = h.point_offset_ned(p_.antenna_lever_arm_frd);
       const Eigen::Vector3d vel = h.point_velocity_ned(p_.antenna_lever_arm_frd);

@@ -67,6 +67,7 @@ struct GpsErrorSample {
   Eigen::Vector2d lever_en = Eigen::Vector2d::Zero();   // antenna offset from the reference point
   double hdop = 0.0;    // as reported
   bool has_position = true;  // false: a no-fix epoch (outage with send_no_fix)
+  Eigen::Vector2d vel_white_en = Eigen::Vector2d::Zero();  // the velocity's white error
 };
 
 /// One line of the sensor log.
@@ -279,7 +280,7 @@ class Simulator {
     for (const auto& o : cfg_.faults.gps_outages)
       if (t_fix >= o.t_start_s - 1e-9 && t_fix < o.t_end_s - 1e-9) { outage = &o; break; }
     if (outage && !outage->send_no_fix) { ++st.gps_epochs_suppressed; return; }
-    st.gps_errors.push_back({t_fix, t_rx, m.markov_en, m.white_en, m.lever_en, m.hdop, outage == nullptr});
+    st.gps_errors.push_back({t_fix, t_rx, m.markov_en, m.white_en, m.lever_en, m.hdop, outage == nullptr, m.vel_white_en});
 
     // UTC and date of the fix.
     const double utc = cfg_.utc_start_s + t_fix;
