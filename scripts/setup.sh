@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
-# Installs every system dependency (Debian bookworm, as root) and builds the workspace with colcon.
+# Installs every system dependency (Debian bookworm, as root or through sudo) and builds the
+# workspace with colcon: the library, its programs, tests and benchmarks, and the ROS package.
+#   setup.sh              install what is missing, then build everything
+#   setup.sh --packages   install what is missing only (scripts/demo.sh builds the main job itself)
 # Safe to run again and again: apt is skipped when everything is already installed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,6 +30,7 @@ if ! getent hosts localhost >/dev/null 2>&1 && [ ! -e /etc/hosts ] && [ "$(id -u
   echo "setup: no /etc/hosts: writing one with localhost (ROS needs it)"
   printf '127.0.0.1\tlocalhost\n::1\tlocalhost ip6-localhost ip6-loopback\n' > /etc/hosts
 fi
+[ "${1:-}" = --packages ] && exit 0
 
 echo "setup: building with colcon"
 # ccache: a rebuild, or a fresh clone of a commit built before (CI), compiles only what changed.

@@ -1,6 +1,7 @@
-# Used by the install_consumer test: install, configure the consumer with only the prefix, build, run.
+# Used by the install_consumer test: install the "dev" component alone (the headers, the compiled
+# engine, the CMake package), configure the consumer with only that prefix, build it, run it.
 file(REMOVE_RECURSE ${WORK_DIR})
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${WORK_DIR}/prefix
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${WORK_DIR}/prefix --component dev
                 RESULT_VARIABLE r OUTPUT_QUIET)
 if(NOT r EQUAL 0)
   message(FATAL_ERROR "install failed: ${r}")
@@ -14,7 +15,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIAB
 if(NOT r EQUAL 0)
   message(FATAL_ERROR "build of the consumer failed: ${r}")
 endif()
-execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE r)
+execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE r OUTPUT_VARIABLE out)
+message(STATUS "${out}")
 if(NOT r EQUAL 0)
   message(FATAL_ERROR "consumer failed: ${r}")
 endif()
