@@ -12,7 +12,7 @@ using namespace usv_fusion::sim;
 static void run_scenario(benchmark::State& state, const Scenario& sc, bool truth_lat_lon) {
   SimConfig cfg;
   cfg.truth_lat_lon = truth_lat_lon;
-  cfg.faults = issue3_faults(make_trajectory(sc).duration());
+  cfg.faults = jumps_and_outage_faults(make_trajectory(sc).duration());
   std::uint64_t seed = 0;
   std::size_t bytes = 0, records = 0;
   for (auto _ : state) {

@@ -56,7 +56,7 @@ static int program_main(int argc, char** argv) {
   o.run_ekf = false;
   o.run_paper = true;
   o.keep_tracks = true;
-  o.sim.faults = sim::issue3_faults(sim::Simulator(sc, o.sim, 0).duration());
+  o.sim.faults = sim::jumps_and_outage_faults(sim::Simulator(sc, o.sim, 0).duration());
   const double t0 = o.sim.faults.gps_outages.at(0).t_start_s, t1 = o.sim.faults.gps_outages.at(0).t_end_s;
   eval::RunOptions no_vel = o;
   no_vel.engine.gps.use_velocity = false;

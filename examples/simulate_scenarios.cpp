@@ -6,7 +6,7 @@
 // under the paper's conditions (the simulator's defaults) with the engine on paper_conditions()
 // (engine/config/presets.hpp). At sea (eval/at_sea.hpp): both scenarios with every
 // standard at-sea effect, --sea-seeds seeds, the engine on its embedded defaults (EngineConfig{},
-// tuned for a consumer receiver at sea), scored by the five criteria per seed. With --config
+// tuned for a consumer receiver at sea), scored by the five criteria. With --config
 // both parts use that file. Writes CSVs of truth, raw and fused (seed 0), RMSE over time across
 // seeds, per-seed RMSEs, at_sea/<scenario>_seeds.csv and _seed0_{fused,gps}.csv, summary.json ("scenario1", "scenario2",
 // "at_sea"), summary.md, and the figures (scripts/plot_results.py, matplotlib, run without a shell).
@@ -326,7 +326,7 @@ void write_at_sea_track(const fs::path& dir, const std::string& name, const sim:
 std::string at_sea_markdown(const std::vector<eval::AtSeaStudy>& studies, const std::string& engine_name) {
   std::ostringstream o;
   if (studies.empty()) return {};
-  o << "\n# At sea: the five criteria per seed (" << studies.front().seeds.size() << " seeds per scenario)\n\n";
+  o << "\n# At sea: the five criteria (" << studies.front().seeds.size() << " seeds per scenario)\n\n";
   o << "Effects: " << studies.front().effects.to_string() << " (docs/scenarios.md, \"At sea\"); engine: " << engine_name
     << ".\n\n";
   o << "| criterion |";
@@ -371,7 +371,7 @@ std::string at_sea_markdown(const std::vector<eval::AtSeaStudy>& studies, const 
       if (k.all()) continue;
       o << "- " << s.scenario << " seed " << x.seed << ": fused/floor " << fmt("%.3f", x.pos_over_floor()) << ", NEES "
         << fmt("%.2f", x.nees_pos) << ", GM " << fmt("%.2f", x.gps_markov_sigma_m) << " m / "
-        << fmt("%.0f", x.gps_markov_tau_s) << " s, latency " << fmt("%.2f", x.gps_latency_s) << " s; fails:";
+        << fmt("%.0f", x.gps_markov_tau_s) << " s, latency " << fmt("%.2f", x.gps_latency_s) << " s; not met on this seed alone:";
       for (const auto& c : kSeaCriteria)
         if (!(k.*c.which)) o << " " << c.key;
       o << "\n";

@@ -7,3 +7,11 @@ target_link_libraries(usv_fusion_engine PUBLIC usv_fusion PRIVATE $<BUILD_INTERF
 target_compile_definitions(usv_fusion_engine PUBLIC USV_FUSION_EXTERN_INSTANCES=1)
 set_target_properties(usv_fusion_engine PROPERTIES EXPORT_NAME engine POSITION_INDEPENDENT_CODE ON
                       OUTPUT_NAME usv_fusion_engine)
+# An instrumented engine needs its runtime in every program that links it, in this tree or from
+# an installed one (the install_consumer test links the sanitizer build's engine).
+if(USV_FUSION_SANITIZE)
+  target_link_options(usv_fusion_engine INTERFACE -fsanitize=address,undefined)
+endif()
+if(USV_FUSION_COVERAGE)
+  target_link_options(usv_fusion_engine INTERFACE --coverage)
+endif()

@@ -69,7 +69,7 @@ TEST(Accuracy, GpsAndCompassJumpsMoveTheFusedPositionLittle) {
   eval::RunOptions clean = ukf_only();
   clean.keep_tracks = true;
   eval::RunOptions jumps = clean;
-  jumps.sim.faults = sim::issue3_faults(sim::Simulator(sc, clean.sim, 0).duration());
+  jumps.sim.faults = sim::jumps_and_outage_faults(sim::Simulator(sc, clean.sim, 0).duration());
   jumps.sim.faults.gps_outages.clear();  // jumps only: five 60 m GPS jumps, five 45 deg compass jumps
   ASSERT_EQ(jumps.sim.faults.gps_jumps.size(), 5u);
   ASSERT_EQ(jumps.sim.faults.compass_jumps.size(), 5u);

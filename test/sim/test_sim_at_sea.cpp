@@ -139,7 +139,7 @@ TEST(SimAtSea, PaperDefaultsWriteTheSameBytesAsBeforeTheEffects) {
                         {scenario2(), 42, true, 0x398d62f23741294cULL, 0x5ab78cd69b644f35ULL}};
   for (const auto& c : cases) {
     SimConfig cfg;
-    if (c.faults) cfg.faults = issue3_faults(make_trajectory(c.sc).duration());
+    if (c.faults) cfg.faults = jumps_and_outage_faults(make_trajectory(c.sc).duration());
     std::uint64_t hl = kFnvBasis, ht = kFnvBasis;
     Simulator(c.sc, cfg, c.seed)
         .run(

@@ -78,7 +78,7 @@ TEST(SimSimulator, EverySentenceDecodesInReceiveTimeOrder) {
 TEST(SimSimulator, DeterministicPerSeed) {
   const Scenario sc = scenario2();
   SimConfig cfg;
-  cfg.faults = issue3_faults(make_trajectory(sc).duration());
+  cfg.faults = jumps_and_outage_faults(make_trajectory(sc).duration());
   const std::uint64_t a = log_hash(sc, cfg, 77);
   EXPECT_EQ(a, log_hash(sc, cfg, 77));
   EXPECT_NE(a, log_hash(sc, cfg, 78));
@@ -220,7 +220,7 @@ TEST(SimSimulator, FaultsAreInjectedWhereConfigured) {
 TEST(SimSimulator, Issue3FaultSetIsFiveJumpsEachAndOneOutage) {
   for (const auto& sc : paper_scenarios()) {
     SimConfig cfg;
-    cfg.faults = issue3_faults(make_trajectory(sc).duration());
+    cfg.faults = jumps_and_outage_faults(make_trajectory(sc).duration());
     Simulator sim(sc, cfg, 3);
     const SimStats st = sim.run([](const TruthSample&) {}, [](double, const char*, std::string_view) {});
     int gj = 0, cj = 0, out = 0;
@@ -234,14 +234,14 @@ TEST(SimSimulator, Issue3FaultSetIsFiveJumpsEachAndOneOutage) {
     EXPECT_EQ(out, 1) << sc.name;
     EXPECT_EQ(st.gps_epochs_suppressed, 30u) << sc.name;
   }
-  EXPECT_THROW(issue3_faults(100.0), std::invalid_argument);
+  EXPECT_THROW(jumps_and_outage_faults(100.0), std::invalid_argument);
 }
 
 TEST(SimSimulator, FaultsDoNotChangeTheOtherNoise) {
   // Separate RNG streams: the IMU log is byte-identical with and without GPS/compass faults.
   const Scenario sc = scenario1();
   SimConfig clean, faulty;
-  faulty.faults = issue3_faults(make_trajectory(sc).duration());
+  faulty.faults = jumps_and_outage_faults(make_trajectory(sc).duration());
   std::uint64_t h1 = 1469598103934665603ULL, h2 = h1;
   Simulator(sc, clean, 9).run([](const TruthSample&) {}, [&](double, const char* src, std::string_view s) {
     if (std::strcmp(src, kSourceImu) == 0) h1 = fnv1a(h1, s);

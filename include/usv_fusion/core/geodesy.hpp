@@ -1,7 +1,7 @@
 #pragma once
 // WGS-84 geodesy: geodetic <-> ECEF and a local East-North-Up tangent plane about a datum
 // (the paper's navigation frame, Fig. 3; docs/design.md, Frames). Double precision, no
-// allocation. Checked against GeographicLib::LocalCartesian in test/test_geodesy.cpp.
+// allocation. Checked against GeographicLib::LocalCartesian in test/core/test_geodesy.cpp.
 #include <Eigen/Core>
 #include <cmath>
 

@@ -80,6 +80,7 @@ template <class Filter> class BasicFusionEngine {
   using StateCov = typename Model::StateCov;
   using Input = typename Model::Input;
 
+  /// Throws std::invalid_argument, naming the key, when the configuration is not valid.
   explicit BasicFusionEngine(const EngineConfig& config = {});
 
   /// One sample, in receive-time order. Counted in exactly one counter (counters()).
@@ -90,9 +91,13 @@ template <class Filter> class BasicFusionEngine {
   void push(const GpsNoise& s);
   void push(const CompassHeading& s);
 
+  /// An initial state was confirmed, and no re-initialisation has happened since.
   bool initialised() const { return initialised_; }
+  /// The engine's time: that of the last sample it took (receive time base).
   double time() const { return time_.time(); }
+  /// What became of every sample pushed, and the engine's events (engine/counters.hpp).
   const EngineCounters& counters() const { return counters_; }
+  /// The configuration in force, as validated.
   const EngineConfig& config() const { return cfg_; }
   /// The filter, at time() or, while an IMU batch is pending, at that batch's start (state() is at
   /// time()); after settle(), with every late measurement in it.

@@ -27,11 +27,13 @@ template <class Model> class Ekf {
   using Input = typename Model::Input;
   using Params = EkfParams<Scalar>;
 
+  /// A filter at x = 0, P = I until reset().
   explicit Ekf(Params = {}) {
     x_.setZero();
     P_.setIdentity();
   }
 
+  /// Set the state, as Ukf::reset: P is symmetrised; fault_not_pd / fault_non_finite when it cannot be used.
   FilterStatus reset(const State& x, const StateCov& P) {
     x_ = x;
     P_ = P;
@@ -41,6 +43,7 @@ template <class Model> class Ekf {
     return st;
   }
 
+  /// The mean and its covariance after the last step.
   const State& state() const { return x_; }
   const StateCov& covariance() const { return P_; }
 

@@ -13,8 +13,9 @@ namespace usv_fusion {
 /// Merwe scaling parameters. lambda = alpha^2 (n + kappa) - n (paper, after eq. 14).
 ///
 /// Default alpha = 1, beta = 2, kappa = 0 (lambda = 0): W0m = 0, W0c = 2, Wi = 1/(2n), sigma
-/// points at +-sqrt(n) sigma. For the product's 8-state engine (UsvBiasModel) that is Wi = 0.0625
-/// and +-2.83 sigma; for the paper's 5-state model Wi = 0.1 and +-2.24 sigma. All weights are
+/// points at +-sqrt(n) sigma. The product's engine draws them over its 8 head states
+/// (UsvGpsErrorModel without its 2 linear GPS error states): Wi = 0.0625 and +-2.83 sigma; the
+/// paper's 5-state model: Wi = 0.1 and +-2.24 sigma. All weights are
 /// non-negative, so the predicted covariance (eq. 11) is a positive combination of outer
 /// products plus Q and stays PSD by construction, also in float. The often quoted alpha = 1e-3
 /// gives W0m ~ -1e6: the mean and covariance then cancel ~6 significant digits, which float

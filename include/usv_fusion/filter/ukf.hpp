@@ -45,7 +45,7 @@ template <class Model, class = void> struct linear_tail : std::integral_constant
 template <class Model>
 struct linear_tail<Model, std::void_t<decltype(Model::kLinearTail)>> : std::integral_constant<int, Model::kLinearTail> {};
 /// Model::kSigmaPairs == true: the model propagates a whole set of sigma points at once
-/// (Model::f_sigma_pairs<K>(x, d, u, dt, Y), equal to f per point; models/usv_model.hpp).
+/// (Model::f_sigma_set<K>(Y, u, dt), equal to f per point; filter/sigma_pairs.hpp).
 template <class Model, class = void> struct has_sigma_pairs : std::false_type {};
 template <class Model>
 struct has_sigma_pairs<Model, std::enable_if_t<Model::kSigmaPairs>> : std::true_type {};
@@ -74,7 +74,8 @@ template <class Model> class Ukf {
   static constexpr int kHead = kN - kTail;
   using HeadWeights = MerweWeights<Scalar, kHead>;
 
-  /// Throws std::invalid_argument for invalid parameters (see MerweWeights::make).
+  /// A filter at x = 0, P = I until reset(). Throws std::invalid_argument for invalid parameters
+  /// (see MerweWeights::make).
   explicit Ukf(Params params = {})
       : params_(params), weights_(Weights::make(params)), head_weights_(HeadWeights::make(params)) {
     if (!(params.covariance_interval >= 1)) throw std::invalid_argument("UkfParams: covariance_interval must be >= 1");
@@ -88,6 +89,7 @@ template <class Model> class Ukf {
     carried_tail_transition_.setOnes();
   }
 
+  /// A copy of the filter's whole state (mean, covariance, factor and carried points).
   Ukf(const Ukf&) = default;
   /// A copy (the engine's history snapshots one per IMU sample): the weights only when the
   /// parameters differ, the carried sigma points only when predicts are pending.
@@ -127,6 +129,7 @@ template <class Model> class Ukf {
     return st;
   }
 
+  /// The mean: after every predict and update (the carried points' weighted mean).
   const State& state() const { return x_; }
   /// P (formed from the carried sigma points when predicts are pending; see the file comment).
   StateCov covariance() const {
@@ -147,6 +150,7 @@ template <class Model> class Ukf {
   }
   /// Predicts since the last factorisation of P (0 .. covariance_interval - 1).
   int pending_predicts() const { return pending_; }
+  /// The sigma-point parameters, and their weights over all n states.
   const Params& params() const { return params_; }
   const Weights& weights() const { return weights_; }
 
@@ -217,7 +221,7 @@ template <class Model> class Ukf {
   }
 
   /// Exact update for a linear measurement z = H x (angle residuals wrapped): mu = h(m),
-  /// S = H P H' + R, C = P H'. Equal to update_sigma for such models (test_ukf.cpp).
+  /// S = H P H' + R, C = P H'. Equal to update_sigma for such models (test/filter/ukf_typed_suite.hpp).
   template <class Meas>
   UpdateResult<Scalar, Meas::kDim> update_linear(const typename Meas::Vector& z, const typename Meas::Cov& R,
                                                  Scalar gate_nis = std::numeric_limits<Scalar>::infinity()) {
@@ -255,8 +259,8 @@ template <class Model> class Ukf {
   using SetMatrix = Eigen::Matrix<Scalar, kN, kSet>;
   using TailVector = Eigen::Matrix<Scalar, (kTail > 0 ? kTail : 1), 1>;
 
-  /// carried_points_ = x_, x_ (+) gamma L_k, x_ (+) -gamma L_k over the head states (eqs. 6-8; the head's factor
-  /// is the top-left block of L_).
+  /// carried_points_ = x_, x_ (+) gamma L_k, x_ (+) -gamma L_k over the head states (eqs. 6-8; the
+  /// head's factor is the top-left block of L_).
   void draw_sigma_points() {
     carried_points_.col(0) = x_;
     for (int k = 0; k < kHead; ++k) {
@@ -267,7 +271,8 @@ template <class Model> class Ukf {
     }
   }
 
-  /// carried_points_ <- f(carried_points_) column by column (eq. 9), or by the model's whole-set f_sigma_set.
+  /// carried_points_ <- f(carried_points_) column by column (eq. 9), or by the model's whole-set
+  /// f_sigma_set.
   void propagate_sigma_set(Scalar dt, const Input& u) {
     if constexpr (detail::has_sigma_pairs<Model>::value) {
       Model::template f_sigma_set<kHead>(carried_points_, u, dt);
@@ -353,10 +358,11 @@ template <class Model> class Ukf {
     }
   }
 
-  /// The linear update of the formed P (eqs. 20-24), carried (see the file comment): C = P H' from the
-  /// points (sum_i wc_i r_i (H r_i)'), the linear tail's rows Phi W' (H D)' and the noise Q H'; then the
-  /// points' residuals through (I - K H) about the new mean, and Q by the Joseph form. Gated and
-  /// faulted as correct(); the state is unchanged unless it returns ok.
+  /// The linear update of the formed P (eqs. 20-24), carried (see the file comment): C = P H' from
+  /// the points (sum_i wc_i r_i (H r_i)'), the linear tail's rows Phi W' (H D)' (W:
+  /// head_tail_whitened_) and the noise Q H'; then the points' residuals through (I - K H) about the
+  /// new mean, and Q by the Joseph form. Gated and faulted as correct(); the state is unchanged
+  /// unless it returns ok.
   template <class Meas>
   UpdateResult<Scalar, Meas::kDim>& update_carried(const typename Meas::Vector& z, const typename Meas::Cov& R,
                                                    Scalar gate_nis, UpdateResult<Scalar, Meas::kDim>& res) {

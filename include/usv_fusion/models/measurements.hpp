@@ -7,7 +7,7 @@
 //   jacobian(x)                    dh/dx for the EKF
 //   kLinear = true, H()            "h(x) = H x up to the angle wrap": Ukf may take its exact
 //                                  linear fast path (proven equal to the sigma-point path in
-//                                  test_ukf.cpp)
+//                                  test/filter/ukf_typed_suite.hpp)
 // Every model here selects components of the state, so one template implements them all; the
 // heading component (Model::THETA) is the only angle and is wrapped to (-pi, pi] in one place.
 #include <Eigen/Core>

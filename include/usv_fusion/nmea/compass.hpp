@@ -2,11 +2,12 @@
 // Compass sentence parsers: HDT (true heading), HDM (magnetic heading), HDG (sensor heading
 // with deviation and variation, East positive). Headings in degrees clockwise from North.
 #include <optional>
+#include <string_view>
 
-#include <usv_fusion/core/angles.hpp>
-#include <usv_fusion/nmea/fields.hpp>
-#include <usv_fusion/nmea/gps.hpp>
-#include <usv_fusion/nmea/sentence.hpp>
+#include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/nmea/fields.hpp"
+#include "usv_fusion/nmea/gps.hpp"
+#include "usv_fusion/nmea/sentence.hpp"
 
 namespace usv_fusion::nmea {
 
@@ -24,26 +25,29 @@ struct HdgMessage {
   }
 };
 
+namespace detail {
+/// $--HDT,heading,T and $--HDM,heading,M: one heading in [0, 360] (wrapped to [0, 360)) and its unit
+/// letter, which may be empty. The message is reset once the fields split.
+template <class Msg>
+Error parse_unit_heading(const Sentence& s, std::string_view unit, Msg& m, std::optional<double> Msg::*heading) {
+  Fields f;
+  if (Error e = split_min(s, f, 1); e != Error::none) return e;
+  m = Msg{};
+  if (!(f[1].empty() || f[1] == unit)) return Error::bad_field;
+  Error e = opt_decimal_in(f[0], 0.0, 360.0, m.*heading);
+  if (m.*heading) m.*heading = wrap_360(*(m.*heading));
+  return e;
+}
+}  // namespace detail
+
 /// $--HDT,heading,T   (an HDT of exactly 0.0 is a heading of North, not absent)
 inline Error parse_hdt(const Sentence& s, HdtMessage& m) {
-  Fields f;
-  if (Error e = detail::split_min(s, f, 1); e != Error::none) return e;
-  m = HdtMessage{};
-  if (!(f[1].empty() || f[1] == "T")) return Error::bad_field;
-  Error e = opt_decimal_in(f[0], 0.0, 360.0, m.heading_true_deg);
-  if (m.heading_true_deg) m.heading_true_deg = wrap_360(*m.heading_true_deg);
-  return e;
+  return detail::parse_unit_heading(s, "T", m, &HdtMessage::heading_true_deg);
 }
 
 /// $--HDM,heading,M
 inline Error parse_hdm(const Sentence& s, HdmMessage& m) {
-  Fields f;
-  if (Error e = detail::split_min(s, f, 1); e != Error::none) return e;
-  m = HdmMessage{};
-  if (!(f[1].empty() || f[1] == "M")) return Error::bad_field;
-  Error e = opt_decimal_in(f[0], 0.0, 360.0, m.heading_mag_deg);
-  if (m.heading_mag_deg) m.heading_mag_deg = wrap_360(*m.heading_mag_deg);
-  return e;
+  return detail::parse_unit_heading(s, "M", m, &HdmMessage::heading_mag_deg);
 }
 
 /// $--HDG,heading,deviation,E/W,variation,E/W

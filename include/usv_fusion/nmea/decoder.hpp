@@ -32,9 +32,9 @@
 #include <type_traits>
 #include <utility>
 
-#include <usv_fusion/core/angles.hpp>
-#include <usv_fusion/nmea/messages.hpp>
-#include <usv_fusion/core/samples.hpp>
+#include "usv_fusion/core/angles.hpp"
+#include "usv_fusion/core/samples.hpp"
+#include "usv_fusion/nmea/messages.hpp"
 
 namespace usv_fusion::nmea {
 
@@ -211,24 +211,26 @@ inline std::optional<GpsNoise> to_noise(const GstMessage& m, double t) {
   return n;
 }
 
-inline std::optional<CompassHeading> to_heading(const HdtMessage& m, double t) {
-  if (!m.heading_true_deg) return std::nullopt;
+namespace detail {
+/// A compass sample of a heading sentence that carries one heading (HDT true, HDM magnetic).
+inline std::optional<CompassHeading> heading_sample(const std::optional<double>& deg, bool is_true, Origin origin,
+                                                    double t) {
+  if (!deg) return std::nullopt;
   CompassHeading h;
   h.t = t;
-  h.heading_deg = *m.heading_true_deg;
-  h.is_true = true;
-  h.origin = Origin::hdt;
+  h.heading_deg = *deg;
+  h.is_true = is_true;
+  h.origin = origin;
   return h;
+}
+}  // namespace detail
+
+inline std::optional<CompassHeading> to_heading(const HdtMessage& m, double t) {
+  return detail::heading_sample(m.heading_true_deg, true, Origin::hdt, t);
 }
 
 inline std::optional<CompassHeading> to_heading(const HdmMessage& m, double t) {
-  if (!m.heading_mag_deg) return std::nullopt;
-  CompassHeading h;
-  h.t = t;
-  h.heading_deg = *m.heading_mag_deg;
-  h.is_true = false;
-  h.origin = Origin::hdm;
-  return h;
+  return detail::heading_sample(m.heading_mag_deg, false, Origin::hdm, t);
 }
 
 // --- message -> the samples of one DecodeResult: one overload per message type ---

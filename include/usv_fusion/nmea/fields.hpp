@@ -12,7 +12,7 @@
 #include <string_view>
 #include <system_error>
 
-#include <usv_fusion/nmea/error.hpp>
+#include "usv_fusion/nmea/error.hpp"
 
 namespace usv_fusion::nmea {
 

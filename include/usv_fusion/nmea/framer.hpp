@@ -18,7 +18,7 @@
 #include <cstring>
 #include <string_view>
 
-#include <usv_fusion/nmea/sentence.hpp>
+#include "usv_fusion/nmea/sentence.hpp"
 
 namespace usv_fusion::nmea {
 

@@ -36,8 +36,8 @@
 #include <cstdint>
 #include <optional>
 
-#include <usv_fusion/nmea/fields.hpp>
-#include <usv_fusion/nmea/sentence.hpp>
+#include "usv_fusion/nmea/fields.hpp"
+#include "usv_fusion/nmea/sentence.hpp"
 
 namespace usv_fusion::nmea {
 

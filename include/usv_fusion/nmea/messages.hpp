@@ -10,10 +10,10 @@
 #include <type_traits>
 #include <variant>
 
-#include <usv_fusion/nmea/compass.hpp>
-#include <usv_fusion/nmea/gps.hpp>
-#include <usv_fusion/nmea/sentence.hpp>
-#include <usv_fusion/nmea/vectornav.hpp>
+#include "usv_fusion/nmea/compass.hpp"
+#include "usv_fusion/nmea/gps.hpp"
+#include "usv_fusion/nmea/sentence.hpp"
+#include "usv_fusion/nmea/vectornav.hpp"
 
 namespace usv_fusion::nmea {
 

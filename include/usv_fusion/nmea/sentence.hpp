@@ -7,8 +7,8 @@
 #include <cstring>
 #include <string_view>
 
-#include <usv_fusion/nmea/checksum.hpp>
-#include <usv_fusion/nmea/error.hpp>
+#include "usv_fusion/nmea/checksum.hpp"
+#include "usv_fusion/nmea/error.hpp"
 
 namespace usv_fusion::nmea {
 

@@ -4,11 +4,11 @@
 // (frames.hpp) is the one place that converts to the FLU body frame (docs/design.md, Frames).
 #include <Eigen/Core>
 
-#include <usv_fusion/core/frames.hpp>
+#include "usv_fusion/core/frames.hpp"
 
-#include <usv_fusion/nmea/fields.hpp>
-#include <usv_fusion/nmea/gps.hpp>
-#include <usv_fusion/nmea/sentence.hpp>
+#include "usv_fusion/nmea/fields.hpp"
+#include "usv_fusion/nmea/gps.hpp"
+#include "usv_fusion/nmea/sentence.hpp"
 
 namespace usv_fusion::nmea {
 

@@ -1,6 +1,6 @@
 #pragma once
 // NavState -> one JSON object on one line (the daemon's stream and GET reply; any front end
-// that wants JSON lines). The fields are fuse_log's CSV columns (csv_output.hpp), under the same
+// that wants JSON lines). The fields are fuse_log's CSV columns (output/csv.hpp), under the same
 // names and with the same decimals, then the flags as a number and as named booleans:
 //   {"t":..,"lat":..,"lon":..,"east":..,"north":..,"ve":..,"vn":..,"heading_deg":..,
 //    "std_east":..,"std_north":..,"std_heading_deg":..,"std_ve":..,"std_vn":..,"flags":N,

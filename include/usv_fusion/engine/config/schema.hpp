@@ -1,6 +1,6 @@
 #pragma once
 // Every configuration key once: section, name, the field it sets, its allowed range and a line of
-// documentation. The YAML loader (config_yaml.hpp), the validation (config_validation.hpp), the
+// documentation. The YAML loader (yaml.hpp), the validation (validation.hpp), the
 // ROS node's parameters and the documented file config/usv_fusion.yaml all follow this list, so
 // a key has one name and one range everywhere.
 //

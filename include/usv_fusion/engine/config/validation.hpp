@@ -1,5 +1,5 @@
 #pragma once
-// validate(EngineConfig): every key inside its range (config_schema.hpp), and the rules that
+// validate(EngineConfig): every key inside its range (schema.hpp), and the rules that
 // tie keys together. The engine refuses a configuration that fails; programs print the reason.
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 #pragma once
 // Load an EngineConfig from YAML (yaml-cpp; link yaml-cpp to use this header).
-// Sections and keys are those of config_schema.hpp; a key missing from the file keeps its default.
+// Sections and keys are those of schema.hpp; a key missing from the file keeps its default.
 // Every one of these is a ConfigError naming the problem (no surprises, never another exception):
 // an unknown section or key, a key that is not a plain scalar (`? [a, b]`), a section or key
 // given twice, a value of the wrong type (a number must be a plain or !!int / !!float scalar, so

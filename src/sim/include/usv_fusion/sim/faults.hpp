@@ -40,8 +40,8 @@ struct FaultConfig {
 ///   compass jumps at 18, 30, 42, 54, 66 %, alternately +45 and -45 deg;
 ///   the outage from 80 % of the run for 30 s.
 /// Times are whole seconds, so they fall exactly on 1 Hz GPS epochs.
-inline FaultConfig issue3_faults(double duration_s) {
-  if (!(duration_s >= 300.0)) throw std::invalid_argument("issue3_faults: the run must last at least 300 s");
+inline FaultConfig jumps_and_outage_faults(double duration_s) {
+  if (!(duration_s >= 300.0)) throw std::invalid_argument("jumps_and_outage_faults: the run must last at least 300 s");
   FaultConfig f;
   for (int i = 0; i < 5; ++i) {
     f.gps_jumps.push_back({std::floor(duration_s * (0.12 + 0.12 * i)), 60.0, 72.0 * i});
