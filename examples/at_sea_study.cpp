@@ -126,7 +126,7 @@ void write_log(const std::string& path, const sim::Scenario& sc, const sim::AtSe
 }  // namespace
 
 static int program_main(int argc, char** argv) {
-  CLI::App app{"Issue 9: the at-sea Monte Carlo through the product's fusion path, with the engine's criteria per seed"};
+  CLI::App app{"The at-sea Monte Carlo through the product's fusion path, with the engine's criteria per seed"};
   int seeds = 20, threads = 2;
   std::string scenario = "all", effects, config_path, log_path;
   bool ablation = false, gst = false;

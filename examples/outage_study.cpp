@@ -39,7 +39,7 @@ OutageErrors outage_errors(const eval::FilterScore& f, double t0, double t1) {
 }  // namespace
 
 static int program_main(int argc, char** argv) {
-  CLI::App app{"Issue 3 faults on scenario 2: the product's 8-state UKF against the paper's 5-state UKF"};
+  CLI::App app{"GPS and compass jumps and a GPS outage on scenario 2: the product's 8-state UKF against the paper's 5-state UKF"};
   int seeds = 20;
   std::string config_path;
   app.add_option("--seeds", seeds, "seeds")->check(CLI::Range(1, 10000));

@@ -1,7 +1,7 @@
 // usv_fusiond: the on-board system (the paper's Sections III.A and III.B, with the fusion on
 // board). It reads the GPS, the compass and the IMU over serial ports (or pseudo-terminals, NMEA
 // over TCP, a timestamped log), fuses them with the library's FusionEngine, and serves control
-// clients over TCP. Five prioritised tasks (DESIGN.md): command response PL4, data acquisition
+// clients over TCP. Five prioritised tasks (docs/design.md): command response PL4, data acquisition
 // PL3, data management PL2, output control PL1, status display PL0.
 //
 //   usv_fusiond --gps DEV[@BAUD] --compass DEV[@BAUD] --imu DEV[@BAUD] --listen HOST:PORT

@@ -1,5 +1,5 @@
 #pragma once
-// Run-time statistics of one task (the paper's five prioritised tasks, DESIGN.md): activations,
+// Run-time statistics of one task (the paper's five prioritised tasks, docs/design.md): activations,
 // measured period, execution time (mean, last, worst case), response time from release to
 // completion, and deadline misses. One thread (the task) writes; any thread reads.
 //   periodic task: release = its absolute wake-up time, deadline = its period;

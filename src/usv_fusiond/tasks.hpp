@@ -1,5 +1,5 @@
 #pragma once
-// Three of the five tasks (DESIGN.md, real-time task table); acquisition (PL3) and command
+// Three of the five tasks (docs/design.md, the task table); acquisition (PL3) and command
 // response (PL4) have their own headers.
 //   data management (PL2): lines -> Replay (SampleDecoder + FusionEngine) -> states on the output
 //                          grid; forwards the raw lines to the record log

@@ -152,26 +152,27 @@ inline std::optional<CompassHeading> to_heading(const HdgMessage& m, double t) {
   return h;
 }
 
-inline ImuSample to_imu(const VnymrMessage& m, double t) {
+namespace detail {
+/// The rates and forces every VectorNav message carries, FRD to FLU.
+template <class Message>
+ImuSample imu_body(const Message& m, double t, Origin origin) {
   ImuSample s;
   s.t = t;
   s.accel_mps2 = frd_to_flu(m.accel_mps2);
   s.gyro_rps = frd_to_flu(m.gyro_rps);
   s.mag_gauss = frd_to_flu(m.mag_gauss);
+  s.origin = origin;
+  return s;
+}
+}  // namespace detail
+
+inline ImuSample to_imu(const VnymrMessage& m, double t) {
+  ImuSample s = detail::imu_body(m, t, Origin::vnymr);
   s.orientation = attitude_ned_frd_to_enu_flu(m.yaw_deg, m.pitch_deg, m.roll_deg);
-  s.origin = Origin::vnymr;
   return s;
 }
 
-inline ImuSample to_imu(const VnimuMessage& m, double t) {
-  ImuSample s;
-  s.t = t;
-  s.accel_mps2 = frd_to_flu(m.accel_mps2);
-  s.gyro_rps = frd_to_flu(m.gyro_rps);
-  s.mag_gauss = frd_to_flu(m.mag_gauss);
-  s.origin = Origin::vnimu;
-  return s;
-}
+inline ImuSample to_imu(const VnimuMessage& m, double t) { return detail::imu_body(m, t, Origin::vnimu); }
 
 /// RMC velocity: a speed with status A and a navigational status other than V (unsafe). A mode that
 /// is not a measurement (E, M, S, N) is passed on in `quality`: the engine rejects and counts it

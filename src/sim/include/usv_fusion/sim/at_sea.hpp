@@ -35,8 +35,8 @@ struct AtSeaEffects {
 
   /// None of the effects.
   static AtSeaEffects none() { return {}; }
-  /// Issue 9's "all effects": everything except the two optional extras (compass_heeling,
-  /// lever_arms), which the issue's list does not name.
+  /// "All effects": everything except the two optional extras (compass_heeling, lever_arms),
+  /// which the at-sea criteria were not stated for.
   static AtSeaEffects standard() {
     AtSeaEffects e;
     e.waves = e.trim = e.heel = e.current = true;

@@ -34,7 +34,7 @@ struct FaultConfig {
   bool empty() const { return gps_outages.empty() && gps_jumps.empty() && compass_jumps.empty(); }
 };
 
-/// Issue 3's fault set: five GPS jumps of 60 m, five compass jumps of 45 deg, one 30 s GPS
+/// The jumps-and-outage fault set: five GPS jumps of 60 m, five compass jumps of 45 deg, one 30 s GPS
 /// outage (silent), spread over a run of duration_s (>= 300 s) so that none overlaps another:
 ///   GPS jumps at 12, 24, 36, 48, 60 % of the run, bearings 0, 72, 144, 216, 288 deg;
 ///   compass jumps at 18, 30, 42, 54, 66 %, alternately +45 and -45 deg;
