@@ -1,5 +1,8 @@
-// fuse_log: replay a timestamped sensor log through FusionEngine and write the fused track as CSV.
+// fuse_log: replay a sensor log through FusionEngine and write the fused track as CSV.
 //   fuse_log --input LOG --output CSV [--config YAML] [--rate HZ] [--lenient] [--threads N]
+//            [--format auto|usv|nmea|stamped] [--baud BAUD | --sentence-rate HZ]
+// The formats are those of replay/log_format.hpp (docs/logs.md); usv, the default, is
+// "<t> <source> <sentence>".
 // Corrupt lines are counted and skipped; a summary of the counts goes to standard error.
 // With --threads 2 (the default on a machine with two cores or more) the log is read and decoded
 // on a second thread ahead of the engine (replay/pipeline.hpp); the CSV and the summary are the same.
@@ -36,13 +39,24 @@ static int program_main(int argc, char** argv) {
   double rate = 10.0;
   bool lenient = false;
   int threads = std::thread::hardware_concurrency() >= 2 ? 2 : 1;
-  app.add_option("--input", input, "timestamped sensor log (<t> <source> <sentence> per line)")->required();
+  std::string format = "usv";
+  LogReadOptions read;
+  app.add_option("--input", input, "sensor log (see --format)")->required();
   app.add_option("--output", output, "CSV file to write (replaced only when complete)")->required();
   app.add_option("--config", config_path, "engine configuration (YAML)");
   app.add_option("--rate", rate, "output rate [Hz]")->check(program::number_in(kMinReplayRateHz, kMaxReplayRateHz, "Hz"));
   app.add_flag("--lenient", lenient, "accept sentences without a checksum");
   app.add_option("--threads", threads, "1: read, decode and fuse on one thread; 2: read and decode on a second")
       ->check(CLI::Range(1, 2));
+  app.add_option("--format", format,
+                 "usv: <t> <source> <sentence>; nmea: raw sentences, times from their UTC; stamped: "
+                 "<ISO-8601 or Unix time> [<source>] <sentence>; auto: from the first line")
+      ->check(CLI::IsMember({"auto", "usv", "nmea", "stamped"}));
+  auto* baud = app.add_option("--baud", read.nmea.baud, "nmea: the line's baud rate, for times where there is no UTC")
+                   ->check(program::number_in(300, 1e7, "baud"));
+  app.add_option("--sentence-rate", read.nmea.sentence_rate_hz, "nmea: sentences per second where there is no UTC")
+      ->check(program::number_in(1e-3, 1e5, "Hz"))
+      ->excludes(baud);
   if (const auto rc = program::parse_command_line(app, argc, argv)) return *rc;
 
   EngineConfig config;
@@ -69,13 +83,15 @@ static int program_main(int argc, char** argv) {
     FusionEngine engine(config);
     nmea::DecodeOptions options;
     options.lenient_checksum = lenient;
+    read.format = *parse_log_format(format);
+    read.nmea.lenient_checksum = lenient;
     Replay<FusionEngine> replay(engine, rate, options);
     NavCsvWriter csv(out.stream());
     auto on_state = [&](const NavState& s) {
       csv.write(s);
       if (out.error()) throw program::Error(program::write_error(output, out.error()));  // stop at the first failed write
     };
-    replay.feed_log(in, on_state, threads);
+    replay.feed_log(in, on_state, threads, read);
     if (replay.read_error()) {
       std::cerr << "fuse_log: cannot read '" << input << "': " << replay.read_error().message() << "\n";
       return program::kExitFailure;  // `out` is abandoned: the CSV keeps its old contents

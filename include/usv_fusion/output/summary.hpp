@@ -65,6 +65,20 @@ inline void write_replay_counters(std::ostream& os, const ReplayCounters& r, std
      << " refused by the writer (non-finite or out-of-range values)\n";
 }
 
+/// The log's lines, which add up to its line count, and for a raw NMEA capture how its sentences
+/// got their times.
+inline void write_log_report(std::ostream& os, const LogReport& r) {
+  const LogCounters& c = r.lines;
+  os << "input: lines " << c.lines << " (format " << to_string(r.format) << "): comments " << c.comments << ", blank "
+     << c.blank << ", with a time " << c.timestamped << ", without a time " << c.raw << ", malformed " << c.malformed
+     << "\n";
+  if (r.format != LogFormat::nmea) return;
+  const NmeaTimeCounters& t = r.nmea_times;
+  os << "input: times of the raw sentences: their own UTC " << t.from_utc << ", between two UTCs " << t.between
+     << ", extrapolated " << t.extrapolated << ", none " << t.untimed << " (UTCs not later than the clock "
+     << t.utc_not_advancing << "; observed " << t.observed_rate << " per second)\n";
+}
+
 /// A warning line when samples did not match their line's source token.
 template <class ReplayT> void write_source_warning(std::ostream& os, const ReplayT& replay) {
   const std::uint64_t n = replay.counters().source_mismatch;
@@ -77,6 +91,7 @@ template <class ReplayT> void write_source_warning(std::ostream& os, const Repla
 
 template <class ReplayT, class EngineT>
 void write_summary(std::ostream& os, const ReplayT& replay, const EngineT& engine, std::uint64_t rows_refused = 0) {
+  write_log_report(os, replay.log_report());
   write_replay_counters(os, replay.counters(), rows_refused);
   write_source_warning(os, replay);
   write_decoder_counters(os, replay.decoder().counters());

@@ -1,10 +1,14 @@
 #pragma once
-// The timestamped sensor log: text, one sentence per line,
+// Sensor logs: text, one sentence per line, in one of the formats of replay/log_format.hpp. The
+// project's own format (usv) is
 //     <t> <source> <sentence>
 // t: receive time, decimal seconds on one monotonic time base; source: a device token (gps,
 // compass, imu, ...); a line whose first non-blank character is '#' is a comment. Raw NMEA
 // captures (lines starting with '$' or '!') are read too, with t and source empty. Line
 // recognition is per line, so a file may mix both; a line that is neither is LogError::not_nmea.
+// The other formats: nmea (raw sentences only; their times come from replay/nmea_timer.hpp) and
+// stamped ("<ISO-8601 or Unix time> [<source>] <sentence>", the source routed from the sentence
+// when absent, replay/source_routing.hpp).
 // Lines end at LF, CR or CR LF, in any mixture (old loggers write CR only).
 #include <algorithm>
 #include <array>
@@ -22,6 +26,9 @@
 #include <system_error>
 
 #include "usv_fusion/nmea/fields.hpp"
+#include "usv_fusion/replay/log_format.hpp"
+#include "usv_fusion/replay/source_routing.hpp"
+#include "usv_fusion/replay/time_stamp.hpp"
 
 namespace usv_fusion {
 
@@ -35,6 +42,7 @@ enum class LogError : std::uint8_t {
   too_long,     // line longer than kMaxLogLineLength
   bad_time,     // the time is not a finite decimal number ("nan", "inf", "1e400", "1.2.3"), or
                 // the line is shaped "<t> <source> $..." with a first token that is not a time
+                // (stamped: "<stamp> $..." with a stamp that is neither ISO-8601 nor Unix time)
   no_source,    // a time but no source token
   no_sentence,  // a time and a source but no sentence
   not_nmea,     // neither a sentence ('$' or '!' first) nor a timestamped line: stray text, or
@@ -100,7 +108,9 @@ constexpr bool number_like(std::string_view tok) {
 /// elsewhere while a reader uses it. No allocation.
 class LogReader {
  public:
-  explicit LogReader(std::istream& in) : in_(in) {}
+  /// format automatic: the first line that is not a comment or blank decides (format() then says
+  /// which; lines before one that decides are read as usv).
+  explicit LogReader(std::istream& in, LogFormat format = LogFormat::usv) : in_(in), format_(format) {}
 
   /// Next non-comment, non-blank line. false at the end of input or on a read error
   /// (read_error() then says why). A malformed line still returns true, with out.error set
@@ -129,7 +139,14 @@ class LogReader {
         ++counters_.comments;
         continue;
       }
-      parse(line, out);
+      if (format_ == LogFormat::automatic)
+        if (const auto f = detect_log_format(line)) format_ = *f;
+      switch (format_) {
+        case LogFormat::automatic:
+        case LogFormat::usv: parse(line, out); break;
+        case LogFormat::nmea: parse_raw(line, out); break;
+        case LogFormat::stamped: parse_stamped(line, out); break;
+      }
       if (out.error != LogError::none) ++counters_.malformed;
       else if (out.t) ++counters_.timestamped;
       else ++counters_.raw;
@@ -138,6 +155,7 @@ class LogReader {
   }
 
   const LogCounters& counters() const { return counters_; }
+  LogFormat format() const { return format_; }
 
   /// The reason reading stopped early (e.g. "Is a directory"), empty after a clean end of input.
   const std::error_code& read_error() const { return read_error_; }
@@ -271,7 +289,47 @@ class LogReader {
     if (out.sentence.empty()) out.error = LogError::no_sentence;
   }
 
+  /// nmea: a sentence, or not_nmea.
+  static void parse_raw(std::string_view line, LogLine& out) {
+    out.sentence = line;
+    if (line[0] != '$' && line[0] != '!') out.error = LogError::not_nmea;
+  }
+
+  /// stamped: "<stamp> <sentence>" or "<stamp> <source> <sentence>"; a raw sentence has no time.
+  static void parse_stamped(std::string_view line, LogLine& out) {
+    if (line[0] == '$' || line[0] == '!') {
+      out.sentence = line;
+      return;
+    }
+    std::size_t i = 0;
+    while (i < line.size() && !detail::is_blank(line[i])) ++i;
+    const std::string_view tok = line.substr(0, i);
+    while (i < line.size() && detail::is_blank(line[i])) ++i;
+    std::string_view rest = line.substr(i);
+    while (!rest.empty() && detail::is_blank(rest.back())) rest.remove_suffix(1);
+    const std::optional<double> t = parse_time_stamp(tok);
+    if (!t || !std::isfinite(*t)) {
+      const bool shaped = !rest.empty() && (rest[0] == '$' || rest[0] == '!');
+      out.error = (shaped || detail::number_like(tok)) ? LogError::bad_time : LogError::not_nmea;
+      out.sentence = line;
+      return;
+    }
+    out.t = *t;
+    if (!rest.empty() && rest[0] != '$' && rest[0] != '!') {  // a source token
+      std::size_t j = 0;
+      while (j < rest.size() && !detail::is_blank(rest[j])) ++j;
+      out.source = rest.substr(0, j);
+      while (j < rest.size() && detail::is_blank(rest[j])) ++j;
+      out.sentence = rest.substr(j);
+    } else {
+      out.sentence = rest;
+      if (!rest.empty()) out.source = routed_source(rest);
+    }
+    if (out.sentence.empty()) out.error = LogError::no_sentence;
+  }
+
   std::istream& in_;
+  LogFormat format_;
   std::array<char, kMaxLogLineLength> buf_{};
   std::array<char, 4096> block_{};  // bytes read from the stream, [bpos_, bend_) not yet used
   std::size_t bpos_ = 0, bend_ = 0;

@@ -30,6 +30,7 @@
 #include "usv_fusion/core/time_grid.hpp"
 #include "usv_fusion/engine.hpp"
 #include "usv_fusion/nmea/decoder.hpp"
+#include "usv_fusion/replay/format_reader.hpp"
 #include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/replay/pipeline.hpp"
 
@@ -140,18 +141,20 @@ template <class Engine> class Replay {
     apply(scratch_, on_state, no_hook);
   }
 
-  /// Reads a whole timestamped log. A read error stops it (read_error()). threads >= 2: the
-  /// lines are read and decoded on a second thread, ahead of the engine (ReplayPipeline); the
-  /// rows, counters and errors are the same as with one.
-  template <class OnState> void feed_log(std::istream& in, OnState&& on_state, int threads = 1) {
+  /// Reads a whole log in the format of `read` (usv by default). A read error stops it
+  /// (read_error()). threads >= 2: the lines are read and decoded on a second thread, ahead of
+  /// the engine (ReplayPipeline); the rows, counters and errors are the same as with one.
+  template <class OnState>
+  void feed_log(std::istream& in, OnState&& on_state, int threads = 1, const LogReadOptions& read = {}) {
     if (threads >= 2) {
-      feed_log_pipelined(in, on_state);
+      feed_log_pipelined(in, on_state, read);
       return;
     }
-    LogReader reader(in);
+    FormatLogReader reader(in, read);
     LogLine line;
     while (reader.next(line)) feed_line(line, on_state);
     read_error_ = reader.read_error();
+    log_report_ = reader.report();
   }
 
   /// Emits the remaining grid times up to the engine's time.
@@ -161,6 +164,8 @@ template <class Engine> class Replay {
 
   const ReplayCounters& counters() const { return counters_; }
   const nmea::SampleDecoder& decoder() const { return decoder_; }
+  /// The format and line counts of the log feed_log() read.
+  const LogReport& log_report() const { return log_report_; }
   /// Why feed_log() stopped before the end of its input (empty: it did not).
   const std::error_code& read_error() const { return read_error_; }
   /// The first sample whose kind differed from its line's source token (valid when counted).
@@ -253,15 +258,16 @@ template <class Engine> class Replay {
   }
 
   /// feed_log(in, on_state, 2): this thread applies the lines a second one reads and prepares.
-  template <class OnState> void feed_log_pipelined(std::istream& in, OnState& on_state) {
+  template <class OnState> void feed_log_pipelined(std::istream& in, OnState& on_state, const LogReadOptions& read) {
     auto no_hook = [](const SensorSample&) {};
     ReplayPipeline<PreparedLine> pipe;
     pipe.run(
         [&](auto&& put) {  // the second thread: only the reader and the decoder
-          LogReader reader(in);
+          FormatLogReader reader(in, read);
           LogLine line;
           while (reader.next(line)) prepare(line, put());
           read_error_ = reader.read_error();
+          log_report_ = reader.report();
         },
         [&](const PreparedLine& p) { apply(p, on_state, no_hook); });
   }
@@ -316,6 +322,7 @@ template <class Engine> class Replay {
   ReplayCounters counters_;
   SourceMismatch first_mismatch_;
   std::error_code read_error_;
+  LogReport log_report_;
   PreparedLine scratch_;
   std::int64_t next_k_ = 0;   // next grid index to emit (valid when grid_started_)
   std::int64_t last_k_ = 0;   // last grid index emitted (valid when any_emitted_)
