@@ -10,8 +10,8 @@
 //     and the last anchor; with neither they have no time (counted, as a raw line always was).
 //   - Without any UTC in the first kMaxPending lines and a configured rate, the clock runs on the
 //     rate alone from 0, and UTC is not used after.
-// The first date (RMC, ZDA) seen before the first line is handed on puts the times on Unix time;
-// without one they are seconds of the first UTC day. Lines wait until their time is decided, at
+// A date (RMC, ZDA) puts the times on Unix time; the first line is handed on once one is known, or
+// after three anchors without one (the times are then seconds of the first UTC day). Lines wait until their time is decided, at
 // most kMaxPending of them; then the oldest are decided as above. Order is kept, error lines
 // included.
 #include <algorithm>
@@ -89,7 +89,10 @@ class NmeaTimer {
     if (size_ == 0) return false;
     Entry& e = ring_[head_];
     if (e.state == State::waiting) return false;
-    if (!offset_) offset_ = clock_.unix_offset().value_or(0.0);
+    if (!offset_) {
+      if (!clock_.unix_offset() && anchors_ < 3 && !decided_) return false;  // a date may follow
+      offset_ = clock_.unix_offset().value_or(0.0);
+    }
     out = e.meta;
     std::memcpy(out_.data(), e.text.data(), e.len);
     out.sentence = std::string_view(out_.data(), e.len);
@@ -104,7 +107,10 @@ class NmeaTimer {
 
   /// Decides every waiting line now (at the end of the input, or when full()): extrapolated at
   /// the rate, else no time.
-  void decide() { decide_waiting(); }
+  void decide() {
+    decided_ = true;
+    decide_waiting();
+  }
 
   const NmeaTimeCounters& counters() const { return counters_; }
 
@@ -196,6 +202,7 @@ class NmeaTimer {
   bool have_ref_ = false;         // last_t_ / last_pos_: the latest line with a time
   double last_t_ = 0.0, last_pos_ = 0.0;
   bool on_rate_only_ = false;
+  bool decided_ = false;          // decide() was called
   NmeaTimeCounters counters_;
 };
 
