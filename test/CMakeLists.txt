@@ -44,7 +44,7 @@ add_test(NAME install_consumer
 # Tests that run the example programs need them built first.
 foreach(_pair "test_nmea_dump:nmea_dump" "test_fuse_log:fuse_log" "test_simulate_scenarios:simulate_scenarios"
               "test_at_sea_eval:at_sea_study" "test_at_sea_eval:fuse_log"
-              "test_programs_fuse_log:fuse_log" "test_programs_simulate:simulate_scenarios"
+              "test_programs_fuse_log:fuse_log" "test_real_logs:fuse_log" "test_programs_simulate:simulate_scenarios"
               "test_programs_exit_codes:fuse_log" "test_programs_exit_codes:nmea_dump"
               "test_programs_exit_codes:simulate_scenarios" "test_programs_exit_codes:outage_study"
               "test_programs_exit_codes:at_sea_study")
