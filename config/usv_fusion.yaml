@@ -34,6 +34,8 @@ compass:
   std_deg: 1.5                           # heading 1-sigma; (0, 180]
   magnetic_variation_deg: 0.0            # East positive; used when neither the sentence nor RMC carries one; [-180, 180]
   timeout_s: 2.0                         # no heading for longer: not compass-aided; (0, 3600]
+  hdt_std_deg: 0.0                       # HDT (GNSS compass) 1-sigma; 0: std_deg; [0, 180]
+  mount_offset_deg: 0.0                  # HDT antenna baseline clockwise from the bow; [-180, 180]
 imu:
   accel_psd: 2.0e-4                      # white acceleration PSD per axis [m^2/s^3]; (0, 1e3]
   yaw_rate_psd: 2.0e-6                   # yaw-rate PSD [rad^2/s]; (0, 1e3]

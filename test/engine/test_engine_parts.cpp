@@ -345,6 +345,37 @@ TEST(CompassPolicy, OneTypePerCompassAndTheVariationInForce) {
   EXPECT_TRUE(p.redundant(hdt));
 }
 
+// A GNSS compass's HDT: its baseline's mounting subtracted, its own sigma; other types unchanged.
+TEST(CompassPolicy, HdtHasItsMountOffsetAndItsOwnSigma) {
+  CompassConfig c;
+  CompassHeading hdt;
+  hdt.origin = Origin::hdt;
+  hdt.is_true = true;
+  hdt.heading_deg = 10.0;
+  CompassHeading hdg = hdt;
+  hdg.origin = Origin::hdg;
+  hdg.is_true = false;
+  CompassHeading front_end = hdt;  // a front end's true heading (ROS)
+  front_end.origin = Origin::other;
+  {
+    CompassPolicy p(c);  // the defaults change nothing
+    EXPECT_EQ(p.true_heading_deg(hdt), 10.0);
+    EXPECT_EQ(p.std_deg(hdt), c.std_deg);
+  }
+  c.mount_offset_deg = 70.0;  // the baseline points 70 deg to starboard of the bow
+  c.hdt_std_deg = 0.3;
+  CompassPolicy p(c);
+  EXPECT_DOUBLE_EQ(p.true_heading_deg(hdt), 300.0);
+  EXPECT_DOUBLE_EQ(p.std_deg(hdt), 0.3);
+  EXPECT_DOUBLE_EQ(p.true_heading_deg(hdg), 10.0);
+  EXPECT_DOUBLE_EQ(p.std_deg(hdg), 1.5);
+  EXPECT_DOUBLE_EQ(p.true_heading_deg(front_end), 10.0);
+  EXPECT_DOUBLE_EQ(p.std_deg(front_end), 1.5);
+  c.mount_offset_deg = -63.0;
+  hdt.heading_deg = 350.0;
+  EXPECT_DOUBLE_EQ(CompassPolicy(c).true_heading_deg(hdt), 53.0);
+}
+
 // ---- Initialiser ----
 TEST(Initialiser, NeedsConsistentFixesAndAHeading) {
   EngineConfig c;

@@ -6,11 +6,15 @@
 //     the used type with the same receive time (within 1 ms) is the same reading: redundant too.
 //   - Variation (true = magnetic + deviation + variation, East positive; angles.hpp): the
 //     sentence's own (HDG), else the GPS's (RMC), else compass.magnetic_variation_deg.
+//   - HDT is what a GNSS compass sends: the bearing of its antenna baseline, which need not be
+//     the bow's (compass.mount_offset_deg is subtracted), good to a few tenths of a degree
+//     (compass.hdt_std_deg). The other types, and a front end's true heading, are unchanged.
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
+#include "usv_fusion/core/angles.hpp"
 #include "usv_fusion/core/samples.hpp"
 #include "usv_fusion/engine/config/engine_config.hpp"
 
@@ -54,11 +58,17 @@ class CompassPolicy {
 
   /// True heading [deg] of h with the variation in force; updates variation().
   double true_heading_deg(const CompassHeading& h) {
+    if (h.origin == Origin::hdt) return wrap_360(h.heading_deg - c_.mount_offset_deg);
     if (h.is_true) return h.heading_deg;
     if (h.variation_deg) variation_ = MagneticVariation{*h.variation_deg, VariationSource::sentence};
     else if (std::isfinite(gps_variation_)) variation_ = MagneticVariation{gps_variation_, VariationSource::gps};
     else variation_ = MagneticVariation{c_.magnetic_variation_deg, VariationSource::configured};
     return usv_fusion::true_heading_deg(h, variation_.deg);
+  }
+
+  /// The 1-sigma of h's heading [deg].
+  double std_deg(const CompassHeading& h) const {
+    return h.origin == Origin::hdt && c_.hdt_std_deg > 0.0 ? c_.hdt_std_deg : c_.std_deg;
   }
 
   /// The variation used for the last magnetic heading (the configured one before any).

@@ -253,7 +253,7 @@ template <class Filter> class BasicFusionEngine {
     if (auto drop = advance(s.t)) return *drop;
     if (compass_.redundant(s)) return SampleOutcome::compass_redundant;
     const Eigen::Matrix<double, 1, 1> z(heading_deg_to_yaw(compass_.true_heading_deg(s)));
-    const double sd = deg2rad(cfg_.compass.std_deg);
+    const double sd = deg2rad(compass_.std_deg(s));
     if (!initialised_) {
       init_.offer_yaw(s.t, z[0], sd);
       try_initialise();

@@ -48,6 +48,9 @@ struct CompassConfig {
   double std_deg = 1.5;                  // 1-sigma
   double magnetic_variation_deg = 0.0;   // East positive: used when neither the sentence nor RMC carries one
   double timeout_s = 2.0;
+  // HDT, the sentence of a GNSS (dual-antenna) compass:
+  double hdt_std_deg = 0.0;              // its own 1-sigma; 0: std_deg
+  double mount_offset_deg = 0.0;         // its antenna baseline clockwise from the bow: subtracted from every HDT
 };
 
 struct ImuConfig {

@@ -86,6 +86,9 @@ template <class Config, class Visitor> void visit_config(Config& c, Visitor&& v)
             "East positive; used when neither the sentence nor RMC carries one"},
     c.compass.magnetic_variation_deg);
   v(KeyInfo{"compass", "timeout_s", positive(3600), "no heading for longer: not compass-aided"}, c.compass.timeout_s);
+  v(KeyInfo{"compass", "hdt_std_deg", closed(0, 180), "HDT (GNSS compass) 1-sigma; 0: std_deg"}, c.compass.hdt_std_deg);
+  v(KeyInfo{"compass", "mount_offset_deg", closed(-180, 180), "HDT antenna baseline clockwise from the bow"},
+    c.compass.mount_offset_deg);
   // imu
   v(KeyInfo{"imu", "accel_psd", positive(1e3), "white acceleration PSD per axis [m^2/s^3]"}, c.imu.accel_psd);
   v(KeyInfo{"imu", "yaw_rate_psd", positive(1e3), "yaw-rate PSD [rad^2/s]"}, c.imu.yaw_rate_psd);
