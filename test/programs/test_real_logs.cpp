@@ -4,7 +4,8 @@
 //     and its speed on the VTG;
 //   - the motor boat's "<ISO-8601> <sentence>" conversion (furuno-130842-figure8-fast.nmea),
 //     --format stamped and auto: every line counted, the fused heading on the satellite
-//     compass's HDT, and the same CSV as the same lines written in the usv format.
+//     compass's HDT, and the same CSV as the same lines written in the usv format; the HDT with
+//     its own sigma, and with its antenna baseline mounted off the bow.
 // The bounds are the measured values with margin (docs/logs.md has the measurements).
 #include <gtest/gtest.h>
 
@@ -232,11 +233,17 @@ TEST(RealLogs, MotorBoatRunsFromTheStampedCaptureWithEveryLineCounted) {
   }
 }
 
-// The fused heading against the SCX-20's HDT itself (the heading it fuses) once moving.
-TEST(RealLogs, MotorBoatHeadingFollowsTheSatelliteCompass) {
-  REQUIRE_REAL(kBoat);
-  const Fused f = fuse(kBoat, {"--format", "stamped"});
-  ASSERT_EQ(f.run.exit_code, 0) << f.run.describe();
+namespace {
+
+struct HeadingFit {
+  double rms_deg = 0.0, max_deg = 0.0, speed_rms_mps = 0.0;
+  int headings = 0, vtgs = 0;
+};
+
+/// The fused heading against the SCX-20's HDT itself (the heading it fuses) while moving, and the
+/// fused speed against VTG.
+HeadingFit heading_fit(const Fused& f) {
+  HeadingFit fit;
   std::ifstream in(kBoat, std::ios::binary);
   LogReader reader(in, LogFormat::stamped);
   nmea::SampleDecoder dec;
@@ -265,14 +272,113 @@ TEST(RealLogs, MotorBoatHeadingFollowsTheSatelliteCompass) {
       }
     }
   }
-  ASSERT_GT(n, 3000);  // 3567 HDT while moving
-  ASSERT_GT(nv, 1000);
-  const double rms = std::sqrt(sum2 / n), speed_rms = std::sqrt(speed_sum2 / nv);
+  fit.headings = n;
+  fit.vtgs = nv;
+  if (n) fit.rms_deg = std::sqrt(sum2 / n);
+  if (nv) fit.speed_rms_mps = std::sqrt(speed_sum2 / nv);
+  fit.max_deg = worst;
   std::printf("motor boat: fused heading minus %d HDT while moving: RMS %.3f deg, max %.3f deg; fused speed minus %d VTG: "
-              "RMS %.3f m/s\n", n, rms, worst, nv, speed_rms);
-  EXPECT_LT(rms, 1.0);    // 0.39 deg measured
-  EXPECT_LT(worst, 2.0);  // 0.57 deg
-  EXPECT_LT(speed_rms, 0.5);
+              "RMS %.3f m/s\n", n, fit.rms_deg, worst, nv, fit.speed_rms_mps);
+  return fit;
+}
+
+double median_heading_std(const std::string& csv) {
+  std::vector<double> v;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::size_t at = 0;
+    for (int i = 0; i < 10; ++i) at = line.find(',', at) + 1;  // std_heading_deg is the 11th field
+    v.push_back(std::atof(line.c_str() + at));
+  }
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+fs::path write_config(const std::string& name, const std::string& yaml) {
+  const fs::path p = fs::temp_directory_path() / ("real_logs_" + std::to_string(::getpid()) + "_" + name + ".yaml");
+  std::ofstream(p) << yaml;
+  return p;
+}
+
+}  // namespace
+
+TEST(RealLogs, MotorBoatHeadingFollowsTheSatelliteCompass) {
+  REQUIRE_REAL(kBoat);
+  const Fused f = fuse(kBoat, {"--format", "stamped"});
+  ASSERT_EQ(f.run.exit_code, 0) << f.run.describe();
+  const HeadingFit fit = heading_fit(f);
+  ASSERT_GT(fit.headings, 3000);  // 3567 HDT while moving
+  ASSERT_GT(fit.vtgs, 1000);      // 1280
+  EXPECT_LT(fit.rms_deg, 1.0);    // 0.39 deg measured (compass.std_deg 1.5 for every heading)
+  EXPECT_LT(fit.max_deg, 2.0);    // 0.57 deg
+  EXPECT_LT(fit.speed_rms_mps, 0.5);  // 0.11 m/s
+}
+
+// compass.hdt_std_deg: the satellite compass's own sigma (a few tenths of a degree) makes the
+// fused heading follow it closer, and say so.
+TEST(RealLogs, MotorBoatHdtWithItsOwnSigma) {
+  REQUIRE_REAL(kBoat);
+  const fs::path cfg = write_config("hdt_std", "compass:\n  hdt_std_deg: 0.3\n");
+  const Fused f = fuse(kBoat, {"--format", "stamped", "--config", cfg.string()});
+  const Fused plain = fuse(kBoat, {"--format", "stamped"});
+  fs::remove(cfg);
+  ASSERT_EQ(f.run.exit_code, 0) << f.run.describe();
+  ASSERT_EQ(plain.run.exit_code, 0) << plain.run.describe();
+  const HeadingFit fit = heading_fit(f);
+  ASSERT_GT(fit.headings, 3000);
+  EXPECT_LT(fit.rms_deg, 0.25);  // 0.10 deg measured, against 0.39 with compass.std_deg
+  EXPECT_LT(fit.max_deg, 1.0);   // 0.32 deg
+  const double own = median_heading_std(f.csv), shared = median_heading_std(plain.csv);
+  std::printf("median std_heading_deg: %.3f with hdt_std_deg 0.3, %.3f without\n", own, shared);
+  EXPECT_LT(own, 0.7);     // 0.47
+  EXPECT_GT(shared, 0.8);  // 0.93
+}
+
+// compass.mount_offset_deg: the same run with its HDT turned 65 deg (a baseline athwartships, as
+// on a real USV) gives the same CSV once the offset is configured, and a heading 65 deg off without.
+TEST(RealLogs, MotorBoatCompassMountedOffTheBow) {
+  REQUIRE_REAL(kBoat);
+  const fs::path turned = fs::temp_directory_path() / ("real_logs_" + std::to_string(::getpid()) + "_turned.nmea");
+  {
+    std::ifstream in(kBoat, std::ios::binary);
+    std::ofstream out(turned, std::ios::binary);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      const std::size_t at = line.find(" $HEHDT,");
+      if (at != std::string::npos) {
+        const std::size_t v = at + 8;
+        const double h = std::fmod(std::atof(line.c_str() + v) + 65.0, 360.0);
+        char body[32];
+        std::snprintf(body, sizeof body, "HEHDT,%.1f,T", h);
+        unsigned char c = 0;
+        for (const char* p = body; *p; ++p) c ^= static_cast<unsigned char>(*p);
+        char tail[8];
+        std::snprintf(tail, sizeof tail, "*%02X", c);
+        line = line.substr(0, at) + " $" + body + tail;
+        ++n;
+      }
+      out << line << "\n";
+    }
+    ASSERT_GT(n, 3500);
+  }
+  const fs::path cfg = write_config("mount", "compass:\n  mount_offset_deg: 65\n");
+  const Fused mounted = fuse(turned, {"--format", "stamped", "--config", cfg.string()});
+  const Fused ignored = fuse(turned, {"--format", "stamped"});
+  const Fused plain = fuse(kBoat, {"--format", "stamped"});
+  fs::remove(cfg);
+  fs::remove(turned);
+  ASSERT_EQ(mounted.run.exit_code, 0) << mounted.run.describe();
+  ASSERT_EQ(ignored.run.exit_code, 0) << ignored.run.describe();
+  ASSERT_FALSE(plain.csv.empty());
+  EXPECT_EQ(mounted.csv, plain.csv);
+  ASSERT_EQ(ignored.rows.size(), plain.rows.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < plain.rows.size(); ++i) sum += std::remainder(ignored.rows[i].hdg - plain.rows[i].hdg, 360.0);
+  EXPECT_NEAR(sum / static_cast<double>(plain.rows.size()), 65.0, 0.5);
 }
 
 // The stamped capture gives the CSV of its lines written as a usv log (Unix times, routed sources).
