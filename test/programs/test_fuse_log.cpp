@@ -133,8 +133,19 @@ TEST(FuseLog, BadArgumentsAreClearErrors) {
   EXPECT_NE(slurp(err).find("cannot read '/nonexistent.log': No such file or directory"), std::string::npos) << slurp(err);
   EXPECT_EQ(run("--output " + csv.string(), err), 2);  // --input is required
   EXPECT_EQ(run("--input /dev/null --output " + csv.string() + " --rate -1", err), 2);
+  EXPECT_EQ(run("--input /dev/null --output " + csv.string() + " --format csv", err), 2);
+  EXPECT_NE(slurp(err).find("csv not in {auto,usv,nmea,stamped}"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run("--input /dev/null --output " + csv.string() + " --format nmea --baud 4800 --sentence-rate 10", err), 2);
+  EXPECT_NE(slurp(err).find("excludes"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run("--input /dev/null --output " + csv.string() + " --format nmea --baud 10", err), 2);
+  EXPECT_NE(slurp(err).find("10 is outside [300, 1e+07] baud"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run("--input /dev/null --output " + csv.string() + " --format nmea --sentence-rate nan", err), 2);
   // An empty log is not an error: a header and no rows.
   EXPECT_EQ(run("--input /dev/null --output " + csv.string(), err), 0) << slurp(err);
+  for (const char* format : {"auto", "nmea", "stamped"}) {
+    EXPECT_EQ(run("--input /dev/null --output " + csv.string() + " --format " + format, err), 0) << slurp(err);
+    EXPECT_NE(slurp(err).find("input: lines 0"), std::string::npos) << slurp(err);
+  }
   EXPECT_EQ(slurp(csv).find('\n'), slurp(csv).size() - 1);
   fs::remove(err);
   fs::remove(csv);
