@@ -1,11 +1,10 @@
-// fuse_log on real captures as their loggers wrote them (../shared/data/real/, README there):
-//   - the sailing yacht's raw instrument feed (bundg_zeus_9.log: one port, no timestamps),
-//     --format nmea and auto: every line counted, the engine initialised, the track on the fixes
-//     and its speed on the VTG;
-//   - the motor boat's "<ISO-8601> <sentence>" conversion (furuno-130842-figure8-fast.nmea),
-//     --format stamped and auto: every line counted, the fused heading on the satellite
-//     compass's HDT, and the same CSV as the same lines written in the usv format; the HDT with
-//     its own sigma, and with its antenna baseline mounted off the bow.
+// fuse_log on two real captures as their loggers wrote them (kReal, beside the project):
+//   - a sailing yacht's raw instrument feed (one port, no timestamps), --format nmea and auto:
+//     every line counted, the engine initialised, the track on the fixes and its speed on the VTG;
+//   - a motor boat's "<ISO-8601> <sentence>" conversion of its NMEA 2000 bus, --format stamped
+//     and auto: every line counted, the fused heading on the satellite compass's HDT, the same
+//     CSV as the same lines written in the usv format; the HDT with its own sigma, and with its
+//     antenna baseline mounted off the bow.
 // The bounds are the measured values with margin (docs/logs.md has the measurements).
 #include <gtest/gtest.h>
 

@@ -76,7 +76,7 @@ inline void write_log_report(std::ostream& os, const LogReport& r) {
   const NmeaTimeCounters& t = r.nmea_times;
   os << "input: times of the raw sentences: their own UTC " << t.from_utc << ", between two UTCs " << t.between
      << ", extrapolated " << t.extrapolated << ", none " << t.untimed << " (UTCs not later than the clock "
-     << t.utc_not_advancing << "; observed " << t.observed_rate << " per second)\n";
+     << t.utc_not_advancing << "; observed " << t.observed_rate << (t.by_bytes ? " bytes" : " lines") << " per second)\n";
 }
 
 /// A warning line when samples did not match their line's source token.

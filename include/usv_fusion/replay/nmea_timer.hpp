@@ -40,6 +40,7 @@ struct NmeaTimeCounters {
   std::uint64_t untimed = 0;       // no UTC and no rate: no time (the replay counts them as without time)
   std::uint64_t utc_not_advancing = 0;  // sentences whose UTC was not later than the clock (among the above)
   double observed_rate = 0.0;      // positions per second between the first and the last anchor (0: none)
+  bool by_bytes = false;           // positions are bytes (a baud rate given), else lines
   std::uint64_t timed() const { return from_utc + between + extrapolated; }
 };
 
@@ -47,7 +48,7 @@ class NmeaTimer {
  public:
   static constexpr std::size_t kMaxPending = 2048;
 
-  explicit NmeaTimer(const NmeaTimerOptions& o) : opt_(o), ring_(kMaxPending) {}
+  explicit NmeaTimer(const NmeaTimerOptions& o) : opt_(o), ring_(kMaxPending) { counters_.by_bytes = o.baud > 0.0; }
 
   /// No room for push(): decide() and pop() first.
   bool full() const { return size_ == kMaxPending; }
@@ -59,6 +60,7 @@ class NmeaTimer {
     e.len = std::min(line.sentence.size(), e.text.size());
     std::memcpy(e.text.data(), line.sentence.data(), e.len);
     e.meta.sentence = {};
+    e.meta.source = {};  // a view into the reader's buffer; routed again when handed on
     if (!line.ok() || line.t) {  // an error, or a line with its own time: passed on as it is
       e.state = State::passed;
       return;
