@@ -8,9 +8,11 @@ set(_fuzz_targets nmea log replay config)
 list(APPEND _fuzz_targets control)
 
 set(_shared_nmea ${PROJECT_SOURCE_DIR}/../shared/data/nmea)
+set(_shared_real ${PROJECT_SOURCE_DIR}/../shared/data/real)
 set(_regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
 set(_inputs_nmea ${_regressions}/nmea ${PROJECT_SOURCE_DIR}/test/data/input ${_shared_nmea})
-set(_inputs_log ${_regressions}/log ${PROJECT_SOURCE_DIR}/test/data/input ${_shared_nmea})
+set(_inputs_log ${_regressions}/log ${PROJECT_SOURCE_DIR}/test/data/input ${_shared_nmea}
+    ${_shared_real}/bundg_zeus_9.log ${_shared_real}/furuno-130842-figure8-fast.nmea)
 set(_inputs_replay ${_regressions}/replay ${PROJECT_SOURCE_DIR}/test/data/input ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(_inputs_config ${_regressions}/config ${PROJECT_SOURCE_DIR}/config)
 set(_inputs_control ${_regressions}/control ${CMAKE_CURRENT_SOURCE_DIR}/seeds/control)

@@ -1,4 +1,5 @@
-// Fuzz target: the timestamped log reader (log.hpp LogReader), as fuse_log reads a file or a pipe.
+// Fuzz target: the log reader (format_reader.hpp FormatLogReader; LogReader for the usv format), as
+// fuse_log reads a file or a pipe, in each of the formats usv, nmea, stamped and auto.
 // Input: byte 0 chooses how the stream delivers its bytes (all buffered, or in pieces of 1..N as a
 // pipe does); the rest is the log text. Invariants checked (a failure aborts):
 //   - the lines read do not depend on how the stream delivers its bytes;
@@ -6,7 +7,9 @@
 //   - a line returned ok has a non-empty sentence without line breaks ('$' or '!' first when it
 //     has no time), a finite time when it has one, and a source exactly when it has a time; no
 //     view is longer than kMaxLogLineLength;
-//   - line numbers increase; a clean end of input leaves no read error.
+//   - line numbers increase; a clean end of input leaves no read error;
+//   - nmea: the times given to raw sentences never decrease, and the timer's counts add up to
+//     the sentences read.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -17,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-#include <usv_fusion/replay/log.hpp>
+#include <usv_fusion/replay/format_reader.hpp>
 
 #include "fuzz_check.hpp"
 
@@ -60,11 +63,14 @@ struct Line {
   }
 };
 
-std::vector<Line> read_all(std::istream& in, LogCounters& counters) {
+std::vector<Line> read_all(std::istream& in, LogCounters& counters, LogFormat format) {
   std::vector<Line> out;
-  LogReader reader(in);
+  LogReadOptions o;
+  o.format = format;
+  FormatLogReader reader(in, o);
   LogLine l;
   std::size_t last_no = 0;
+  std::optional<double> last_t;
   while (reader.next(l)) {
     FUZZ_CHECK(l.line_no > last_no);
     last_no = l.line_no;
@@ -77,10 +83,20 @@ std::vector<Line> read_all(std::istream& in, LogCounters& counters) {
       FUZZ_CHECK(!l.t || std::isfinite(*l.t));
       FUZZ_CHECK(l.t.has_value() == !l.source.empty());
     }
+    if (reader.report().format == LogFormat::nmea && l.ok() && l.t) {
+      FUZZ_CHECK(!last_t || *l.t >= *last_t);
+      last_t = l.t;
+    }
     out.push_back(Line{l.line_no, l.t, std::string(l.source), std::string(l.sentence), l.error});
   }
   FUZZ_CHECK(!reader.read_error());
-  const LogCounters& c = reader.counters();
+  const LogReport report = reader.report();
+  const LogCounters& c = report.lines;
+  if (report.format == LogFormat::nmea) {
+    const NmeaTimeCounters& n = report.nmea_times;
+    FUZZ_CHECK(n.timed() + n.untimed == c.timestamped + c.raw);
+    FUZZ_CHECK(n.timed() == c.timestamped);
+  }
   FUZZ_CHECK(c.lines == c.comments + c.blank + c.timestamped + c.raw + c.malformed);
   FUZZ_CHECK(c.timestamped + c.raw + c.malformed == out.size());
   FUZZ_CHECK(c.lines >= last_no);
@@ -94,15 +110,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::string_view text(reinterpret_cast<const char*>(data + 1), size - 1);
 
-  std::istringstream whole{std::string(text)};
-  LogCounters cw;
-  const std::vector<Line> a = read_all(whole, cw);
+  for (LogFormat format : {LogFormat::usv, LogFormat::nmea, LogFormat::stamped, LogFormat::automatic}) {
+    std::istringstream whole{std::string(text)};
+    LogCounters cw;
+    const std::vector<Line> a = read_all(whole, cw, format);
 
-  PieceBuf buf(text, data[0]);
-  std::istream piecewise(&buf);
-  LogCounters cp;
-  const std::vector<Line> b = read_all(piecewise, cp);
-  FUZZ_CHECK(a == b);
-  FUZZ_CHECK(cw.lines == cp.lines && cw.comments == cp.comments && cw.blank == cp.blank);
+    PieceBuf buf(text, data[0]);
+    std::istream piecewise(&buf);
+    LogCounters cp;
+    const std::vector<Line> b = read_all(piecewise, cp, format);
+    FUZZ_CHECK(a == b);
+    FUZZ_CHECK(cw.lines == cp.lines && cw.comments == cp.comments && cw.blank == cp.blank);
+  }
   return 0;
 }
