@@ -210,8 +210,9 @@ TEST(FormatLogReader, NmeaWithoutUtcNeedsARate) {
 
   // 4800 baud: 480 bytes a second, each line its length + CR LF
   const Read baud = read_all(text, with(LogFormat::nmea, 0.0, 4800.0));
-  EXPECT_DOUBLE_EQ(*baud.lines[0].t, (kHdg.size() + 2) / 480.0);
-  EXPECT_DOUBLE_EQ(*baud.lines[3].t, 3 * (kHdg.size() + 2) / 480.0);
+  const double line_s = static_cast<double>(kHdg.size() + 2) / 480.0;
+  EXPECT_DOUBLE_EQ(*baud.lines[0].t, line_s);
+  EXPECT_DOUBLE_EQ(*baud.lines[3].t, 3 * line_s);
 }
 
 TEST(FormatLogReader, NmeaLinesBeforeTheFirstFixAreExtrapolatedBackwards) {

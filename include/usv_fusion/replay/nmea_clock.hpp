@@ -56,7 +56,7 @@ class UtcClock {
       latest_ = utc_s;
       return utc_s;
     }
-    double c = day_ * 86400.0 + utc_s;
+    double c = static_cast<double>(day_) * 86400.0 + utc_s;
     if (c < latest_ - 43200.0) {
       ++day_;
       c += 86400.0;
