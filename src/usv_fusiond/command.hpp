@@ -1,6 +1,7 @@
 #pragma once
 // The control protocol's command line parser (no I/O, no allocation): one ASCII command per line,
 //   AUTH <token> | START | STOP | STATUS | GET | STREAM nmea|json|off [HZ] | QUIT
+// HZ is a plain decimal from kMinStreamHz to kMaxStreamHz; without it, every state.
 // Words are separated by blanks; the command word and the stream format are case-insensitive.
 // Every failure has a reason token, sent back as "ERR <reason>".
 #include <cstddef>
@@ -53,7 +54,11 @@ struct Command {
   double hz = 0.0;                        // STREAM: 0 = every state the daemon produces
 };
 
+// A stream's rate range. The subscription word carries the rate in mHz, and 0 there means "every
+// state", so nothing below one mHz may be accepted.
+inline constexpr double kMinStreamHz = 0.001;
 inline constexpr double kMaxStreamHz = 1000.0;
+inline bool valid_stream_hz(double hz) { return hz >= kMinStreamHz && hz <= kMaxStreamHz; }
 inline constexpr std::size_t kMaxWords = 3;
 
 /// Parses one line (without its line ending; a trailing CR is tolerated).
@@ -105,7 +110,7 @@ inline CommandError parse_command(std::string_view line, Command& out) {
     if (n == 3) {
       if (out.format == StreamFormat::off) return CommandError::too_many_arguments;
       double hz = 0.0;
-      if (!parse_positive_decimal(words[2], hz) || hz > kMaxStreamHz) return CommandError::bad_argument;
+      if (!parse_positive_decimal(words[2], hz) || !valid_stream_hz(hz)) return CommandError::bad_argument;
       out.hz = hz;
     }
     return CommandError::none;

@@ -166,8 +166,8 @@ class Session : public std::enable_shared_from_this<Session> {
           return reply("OK stopped");
         }
         return reply("OK already stopped");
-      case Verb::status: return reply("OK " + srv_.status_json_());
-      case Verb::get: return reply("OK " + srv_.state_json_());
+      case Verb::status: return reply_json(srv_.status_json_);
+      case Verb::get: return reply_json(srv_.state_json_);
       case Verb::stream: {
         format_ = c.format;
         p.subscriptions[slot_].store(pack_subscription(c.format, c.hz, ++srv_.generation_), std::memory_order_release);
@@ -181,6 +181,19 @@ class Session : public std::enable_shared_from_this<Session> {
         reply("OK bye");
         return finish(CloseReason::quit);
     }
+  }
+
+  /// "OK <json>"; a reply that cannot be composed is an error for this client, never a crash.
+  void reply_json(const std::function<std::string()>& compose) {
+    std::string text;
+    try {
+      text = "OK " + compose();
+    } catch (const std::exception&) {
+      srv_.pipe_.netstats.errors.add();
+      srv_.pipe_.netstats.internal_errors.add();
+      return reply("ERR internal");
+    }
+    reply(text);
   }
 
   /// Stops reading and streaming, and closes once everything queued has been written.

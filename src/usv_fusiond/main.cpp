@@ -39,6 +39,7 @@
 #include "usv_fusiond/realtime.hpp"
 #include "usv_fusiond/status.hpp"
 #include "usv_fusiond/tasks.hpp"
+#include "usv_fusiond/utf8_text.hpp"
 
 #ifndef USV_FUSION_VERSION
 #define USV_FUSION_VERSION "unknown"
@@ -54,6 +55,7 @@ constexpr const char* kProgram = "usv_fusiond";
 
 // NMEA 0183's rate for the GPS and the compass; a VectorNav VN-100's factory rate for the IMU.
 constexpr unsigned kDefaultBaud[kNumRoles] = {4800, 4800, 115200};
+constexpr double kMaxFeedHz = 200.0;
 
 struct Options {
   std::string device[kNumRoles];
@@ -178,7 +180,16 @@ static int program_main(int argc, char** argv) {
   app.add_flag("--insecure", o.insecure, "allow a non-loopback listen address without a token");
   app.add_option("--nmea-listen", o.nmea_listen,
                  "also serve the fused NMEA, read-only and without commands, on HOST:PORT (for chart plotters)");
-  app.add_option("--nmea-rate", o.nmea_rate_hz, "rate of that feed [Hz] (default: every state)")->check(CLI::Range(0.0, 200.0));
+  app.add_option("--nmea-rate", o.nmea_rate_hz, "rate of that feed [Hz], 0.001..200 (default 0: every state)")
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            double hz = 0.0;
+            if (!v.empty() && v.find_first_not_of("0.") == std::string::npos && v.find('0') != std::string::npos) return {};
+            if (!parse_positive_decimal(v, hz) || hz < kMinStreamHz || hz > kMaxFeedHz)
+              return "the rate must be 0 (every state) or a decimal from 0.001 to 200";
+            return {};
+          },
+          "HZ"));
   app.add_option("--rate", o.rate_hz, "fused output rate [Hz] (the grid fuse_log --rate uses)")->check(CLI::Range(0.1, 200.0));
   app.add_option("--max-clients", o.max_clients, "most control clients at once (1..64)")->check(CLI::Range(1, 64));
   app.add_option("--idle-timeout", o.idle_timeout_s, "close a client that sends and streams nothing for this long [s]")
@@ -220,7 +231,8 @@ static int program_main(int argc, char** argv) {
       return 2;
     }
     info.configured[static_cast<std::size_t>(r)] = true;
-    info.device_text[static_cast<std::size_t>(r)] = o.device[r];
+    // Paths are bytes; what STATUS and the screen show must be UTF-8.
+    info.device_text[static_cast<std::size_t>(r)] = escape_invalid_utf8(o.device[r]);
     info.device_kind[static_cast<std::size_t>(r)] = d.spec.kind;
     devices.push_back(d);
   }
@@ -299,7 +311,7 @@ static int program_main(int argc, char** argv) {
       std::cerr << kProgram << ": " << err << "\n";
       return 2;
     }
-    info.record_path = o.record;
+    info.record_path = escape_invalid_utf8(o.record);
   }
 
   // Signals go to the main thread only (sigwait below); the tasks never see them.

@@ -7,6 +7,7 @@
 // A full queue never blocks its producer: the item is dropped and counted.
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -101,7 +102,7 @@ struct OutputStats {
 
 struct NetStats {
   Counter accepted, rejected_busy, dropped_slow, timed_out, auth_failures, auth_drops;
-  Counter commands, errors, too_long, stream_lines, bytes_sent, closed;
+  Counter commands, errors, too_long, stream_lines, bytes_sent, closed, internal_errors;
   std::atomic<int> connected{0};
 };
 
@@ -191,7 +192,10 @@ struct FusionSnapshot {
 /// generation (30 bits) that changes whenever the slot's client or subscription changes.
 inline std::uint64_t pack_subscription(StreamFormat f, double hz, std::uint32_t generation) {
   if (f == StreamFormat::off) return 0;
-  const auto mhz = static_cast<std::uint64_t>(std::llround(hz * 1000.0)) & 0xFFFFFFFFull;
+  // A positive rate never packs to 0 ("every state"); the parsers reject what is below 1 mHz.
+  constexpr double kMaxMhz = 4294967295.0;
+  std::uint64_t mhz = 0;
+  if (hz > 0.0) mhz = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::min(hz * 1000.0, kMaxMhz))));
   return static_cast<std::uint64_t>(f) | (mhz << 2) | (static_cast<std::uint64_t>(generation & 0x3FFFFFFFu) << 34);
 }
 inline StreamFormat subscription_format(std::uint64_t s) { return static_cast<StreamFormat>(s & 3u); }

@@ -10,6 +10,7 @@
 #include "usv_fusion/nmea/messages.hpp"
 #include "usv_fusion/output/json_line.hpp"
 #include "usv_fusiond/clock.hpp"
+#include "usv_fusiond/utf8_text.hpp"
 
 namespace usv_fusiond {
 
@@ -52,7 +53,7 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
     const std::int64_t last = d.last_line_ns.load();
     o.age_s = last > 0 ? ns_to_s(now - last) : -1.0;
     if (!o.connected && o.opens > 0 && !o.finished) o.down_s = ns_to_s(now - d.down_since_ns.load());
-    o.last_error = d.last_error.load().text;
+    o.last_error = escape_invalid_utf8(d.last_error.load().text);  // a path, perhaps cut mid-character
     s.devices.push_back(std::move(o));
   }
   s.fusion = p.fusion.load();
@@ -78,6 +79,7 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.stream_lines = n.stream_lines.get();
   s.bytes_sent = n.bytes_sent.get();
   s.closed = n.closed.get();
+  s.internal_errors = n.internal_errors.get();
   for (int i = 0; i < kNumTasks; ++i) s.tasks[static_cast<std::size_t>(i)] = p.tasks[i].view();
   s.info = info;
   return s;
@@ -228,14 +230,18 @@ std::string status_json(const StatusData& s) {
                {"auth_failures", s.auth_failures},
                {"auth_drops", s.auth_drops},
                {"closed", s.closed},
+               {"internal_errors", s.internal_errors},
                {"commands", s.commands},
                {"errors", s.command_errors},
                {"too_long", s.too_long},
                {"stream_lines", s.stream_lines},
                {"bytes_sent", s.bytes_sent}}},
          {"tasks", tasks}};
-  j["state"] = json::parse(state_json(f, s.now_s));
-  return j.dump();
+  json state = json::parse(state_json(f, s.now_s), nullptr, /*allow_exceptions=*/false);
+  j["state"] = state.is_discarded() ? json(nullptr) : std::move(state);
+  // Every text was made UTF-8 where it was gathered; should one slip through, it is replaced
+  // (U+FFFD) rather than thrown.
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 namespace {

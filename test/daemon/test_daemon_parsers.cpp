@@ -1,6 +1,7 @@
 // The daemon's I/O-free parsers (src/usv_fusiond/): HOST:PORT, DEV[@BAUD] and the other device
 // forms, the control protocol's command line, and the bounded line assembler of a control
-// connection. Each is fed good input, every class of bad input, and random bytes.
+// connection, the subscription word, and the UTF-8 escaping of outside text. Each is fed good
+// input, every class of bad input, and random bytes.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -11,6 +12,8 @@
 #include "usv_fusiond/device_spec.hpp"
 #include "usv_fusiond/endpoint.hpp"
 #include "usv_fusiond/line_assembler.hpp"
+#include "usv_fusiond/pipeline.hpp"
+#include "usv_fusiond/utf8_text.hpp"
 
 using namespace usv_fusiond;
 
@@ -140,6 +143,8 @@ TEST(DaemonCommand, EveryErrorClass) {
   EXPECT_EQ(parse_command("STREAM json nan", c), CommandError::bad_argument);
   EXPECT_EQ(parse_command("STREAM json 1001", c), CommandError::bad_argument);
   EXPECT_EQ(parse_command("STREAM json 1..2", c), CommandError::bad_argument);
+  EXPECT_EQ(parse_command("STREAM json 0.0004", c), CommandError::bad_argument);  // would pack to 0 mHz
+  EXPECT_EQ(parse_command("STREAM json 0.0000000000000000000000000001", c), CommandError::bad_argument);
   EXPECT_EQ(parse_command("STREAM json 5 6", c), CommandError::too_many_arguments);
   EXPECT_EQ(parse_command("STREAM off 5", c), CommandError::too_many_arguments);
   EXPECT_EQ(parse_command(std::string("ST\0RT", 5), c), CommandError::non_ascii);
@@ -167,6 +172,27 @@ TEST(DaemonCommand, RandomBytesNeverCrashAndAlwaysClassify) {
     }
   }
   EXPECT_GE(ok, 0);
+}
+
+TEST(DaemonCommand, EveryAcceptedRatePacksToANonZeroRate) {
+  Command c;
+  ASSERT_EQ(parse_command("STREAM json 0.001", c), CommandError::none);
+  EXPECT_EQ(subscription_hz(pack_subscription(c.format, c.hz, 1)), 0.001);
+  ASSERT_EQ(parse_command("STREAM json 0.0015", c), CommandError::none);
+  EXPECT_GT(subscription_hz(pack_subscription(c.format, c.hz, 1)), 0.0);
+  EXPECT_EQ(subscription_hz(pack_subscription(StreamFormat::json, 1e-9, 1)), 0.001) << "never 0 (every state)";
+  EXPECT_EQ(subscription_hz(pack_subscription(StreamFormat::json, 0.0, 1)), 0.0);
+}
+
+TEST(Utf8Text, EscapesEveryByteOutsideWellFormedUtf8) {
+  EXPECT_EQ(escape_invalid_utf8("/dev/ttyUSB0"), "/dev/ttyUSB0");
+  EXPECT_EQ(escape_invalid_utf8("gps\xc3\xa9"), "gps\xc3\xa9");
+  EXPECT_EQ(escape_invalid_utf8("a\xff\xfe" "b"), "a\\xFF\\xFEb");
+  EXPECT_EQ(escape_invalid_utf8("cut\xe2\x82"), "cut\\xE2\\x82") << "a sequence cut short";
+  EXPECT_EQ(escape_invalid_utf8("\xc0\xaf"), "\\xC0\\xAF") << "overlong";
+  EXPECT_EQ(escape_invalid_utf8("\xed\xa0\x80"), "\\xED\\xA0\\x80") << "a surrogate";
+  EXPECT_EQ(escape_invalid_utf8("\xf0\x9f\x9a\xa4"), "\xf0\x9f\x9a\xa4") << "a boat";
+  EXPECT_TRUE(is_valid_utf8(escape_invalid_utf8("\x80\x81\xf5")));
 }
 
 TEST(DaemonLineAssembler, SplitsAnyChunkingAndStripsCr) {
