@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -30,7 +31,7 @@ bool same_token(std::string_view given, std::string_view token) {
   return diff == 0;
 }
 
-enum class CloseReason { quit, peer, error, slow, idle, auth, shutdown };
+enum class CloseReason { quit, peer, error, slow, idle, auth, auth_timeout, evicted, shutdown };
 
 }  // namespace
 
@@ -40,8 +41,16 @@ class Session : public std::enable_shared_from_this<Session> {
       : srv_(server), socket_(std::move(socket)), slot_(slot), lines_(server.opt_.max_line), feed_(feed) {
     pending_.reserve(server.opt_.client_buffer);
     inflight_.reserve(server.opt_.client_buffer);
-    last_input_ns_ = mono_ns();
-    authenticated_ = server.opt_.token.empty();
+    connected_ns_ = last_input_ns_ = mono_ns();
+    boost::system::error_code ec;
+    const tcp::endpoint peer = socket_.remote_endpoint(ec);
+    if (!ec) {
+      const auto a = peer.address();
+      const auto v6 = a.is_v4() ? asio::ip::make_address_v6(asio::ip::v4_mapped, a.to_v4()) : a.to_v6();
+      const auto bytes = v6.to_bytes();
+      std::copy(bytes.begin(), bytes.end(), peer_.begin());
+    }
+    authenticated_ = server.opt_.token.empty() || feed;
   }
 
   void start() {
@@ -54,6 +63,10 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   StreamFormat format() const { return format_; }
+  bool feed() const { return feed_; }
+  /// A control client that has not authenticated yet (and is not on its way out).
+  bool awaiting_auth() const { return !authenticated_ && !closed_ && !quitting_; }
+  std::int64_t connected_ns() const { return connected_ns_; }
   bool streaming() const { return format_ != StreamFormat::off; }
   bool closed() const { return closed_; }
 
@@ -81,6 +94,8 @@ class Session : public std::enable_shared_from_this<Session> {
       case CloseReason::slow: n.dropped_slow.add(); break;
       case CloseReason::idle: n.timed_out.add(); break;
       case CloseReason::auth: n.auth_drops.add(); break;
+      case CloseReason::auth_timeout: n.auth_timeouts.add(); break;
+      case CloseReason::evicted: n.unauth_evicted.add(); break;
       default: n.closed.add(); break;
     }
     boost::system::error_code ec;
@@ -93,6 +108,10 @@ class Session : public std::enable_shared_from_this<Session> {
   void check(std::int64_t now) {
     if (closed_) return;
     if (writing_ && now - write_start_ns_ > s_to_ns(srv_.opt_.write_timeout_s)) return close(CloseReason::slow);
+    if (awaiting_auth() && now - connected_ns_ > s_to_ns(srv_.opt_.auth_timeout_s)) {
+      reply("ERR auth_timeout");
+      return finish(CloseReason::auth_timeout);
+    }
     if (!streaming() && !writing_ && now - last_input_ns_ > s_to_ns(srv_.opt_.idle_timeout_s)) return close(CloseReason::idle);
   }
 
@@ -108,7 +127,6 @@ class Session : public std::enable_shared_from_this<Session> {
     if (closed_) return;
     const std::int64_t start = mono_ns();
     if (ec) return close(ec == asio::error::eof ? CloseReason::peer : CloseReason::error);
-    last_input_ns_ = start;
     if (feed_) return read();
     lines_.feed(std::string_view(rbuf_.data(), n), [this](std::string_view line, bool too_long) {
       if (!closed_ && !quitting_) handle(line, too_long);
@@ -119,7 +137,12 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void handle(std::string_view line, bool too_long) {
     NetStats& n = srv_.pipe_.netstats;
+    if (!authenticated_ && ++lines_before_auth_ > kMaxLinesBeforeAuth) {
+      reply("ERR auth_limit");
+      return finish(CloseReason::auth_timeout);
+    }
     if (too_long) {
+      last_input_ns_ = mono_ns();
       n.commands.add();
       n.errors.add();
       n.too_long.add();
@@ -127,7 +150,8 @@ class Session : public std::enable_shared_from_this<Session> {
     }
     Command c;
     const CommandError e = parse_command(line, c);
-    if (e == CommandError::empty) return;  // a blank line is not a command
+    if (e == CommandError::empty) return;  // a blank line is not a command, and does not count as activity
+    last_input_ns_ = mono_ns();
     n.commands.add();
     if (!authenticated_ && (e != CommandError::none || c.verb != Verb::auth)) {
       // Before AUTH nothing but a well-formed AUTH is looked at.
@@ -142,18 +166,28 @@ class Session : public std::enable_shared_from_this<Session> {
     }
     Pipeline& p = srv_.pipe_;
     switch (c.verb) {
-      case Verb::auth:
+      case Verb::auth: {
         if (srv_.opt_.token.empty()) return reply("OK no token required");
+        const std::int64_t now = mono_ns();
+        if (!srv_.auth_limiter_.allowed(peer_, now)) {
+          // Too many failures lately, from this address or from all: the token is not looked at.
+          n.errors.add();
+          n.auth_rate_limited.add();
+          reply("ERR auth_rate");
+          return finish(CloseReason::auth);
+        }
         if (same_token(c.token, srv_.opt_.token)) {
           authenticated_ = true;
           return reply("OK authenticated");
         }
+        srv_.auth_limiter_.failed(peer_, now);
         n.errors.add();
         n.auth_failures.add();
         authenticated_ = false;
         reply("ERR auth");
         if (++auth_failures_ >= srv_.opt_.max_auth_failures) finish(CloseReason::auth);
         return;
+      }
       case Verb::start:
         if (!p.acquiring.exchange(true)) {
           p.starts.fetch_add(1);
@@ -235,10 +269,11 @@ class Session : public std::enable_shared_from_this<Session> {
   std::string pending_, inflight_;
   bool writing_ = false, closed_ = false, quitting_ = false, authenticated_ = false;
   CloseReason finish_reason_ = CloseReason::quit;
-  int auth_failures_ = 0;
+  int auth_failures_ = 0, lines_before_auth_ = 0;
+  AddressKey peer_{};
   bool feed_ = false;
   StreamFormat format_ = StreamFormat::off;
-  std::int64_t last_input_ns_ = 0, write_start_ns_ = 0;
+  std::int64_t connected_ns_ = 0, last_input_ns_ = 0, write_start_ns_ = 0;
 };
 
 ControlServer::ControlServer(asio::io_context& io, tcp::acceptor acceptor, Pipeline& pipe, ServerOptions options,
@@ -253,6 +288,8 @@ ControlServer::ControlServer(asio::io_context& io, tcp::acceptor acceptor, Pipel
       sweep_timer_(io) {
   if (opt_.max_clients > kMaxClients) opt_.max_clients = kMaxClients;
   if (opt_.max_clients < 1) opt_.max_clients = 1;
+  opt_.max_feed_clients = std::min(opt_.max_feed_clients, kMaxClients - opt_.max_clients);
+  opt_.max_unauthenticated = std::clamp<std::size_t>(opt_.max_unauthenticated, 1, opt_.max_clients);
 }
 
 ControlServer::~ControlServer() = default;
@@ -293,26 +330,25 @@ void ControlServer::accept(tcp::acceptor& acceptor, bool feed) {
     if (stopping_) return;
     if (!ec) {
       const std::int64_t start = mono_ns();
-      std::size_t used = 0, free_slot = kMaxClients;
-      for (std::size_t i = 0; i < kMaxClients; ++i) {
-        if (slots_[i]) ++used;
-        else if (free_slot == kMaxClients) free_slot = i;
-      }
-      if (used >= opt_.max_clients || free_slot == kMaxClients) {
-        pipe_.netstats.rejected_busy.add();
-        boost::system::error_code ignored;
-        socket.non_blocking(true, ignored);
-        socket.write_some(asio::buffer("ERR busy\n", 9), ignored);
+      const std::size_t slot = admit(feed);
+      boost::system::error_code ignored;
+      if (slot == kMaxClients) {
+        if (feed) {
+          pipe_.netstats.feed_rejected.add();
+        } else {
+          pipe_.netstats.rejected_busy.add();
+          socket.non_blocking(true, ignored);
+          socket.write_some(asio::buffer("ERR busy\n", 9), ignored);
+        }
         socket.shutdown(tcp::socket::shutdown_both, ignored);
         socket.close(ignored);
       } else {
-        boost::system::error_code ignored;
         socket.set_option(tcp::no_delay(true), ignored);
         socket.set_option(asio::socket_base::send_buffer_size(static_cast<int>(opt_.client_buffer)), ignored);
-        auto s = std::make_shared<Session>(*this, std::move(socket), free_slot, feed);
-        slots_[free_slot] = s;
-        pipe_.netstats.accepted.add();
-        pipe_.netstats.connected.store(static_cast<int>(used + 1));
+        auto s = std::make_shared<Session>(*this, std::move(socket), slot, feed);
+        slots_[slot] = s;
+        (feed ? pipe_.netstats.feed_accepted : pipe_.netstats.accepted).add();
+        count_connected();
         s->start();
       }
       pipe_.tasks[kTaskCommand].record(start, start, mono_ns());
@@ -321,15 +357,47 @@ void ControlServer::accept(tcp::acceptor& acceptor, bool feed) {
   });
 }
 
+std::size_t ControlServer::admit(bool feed) {
+  std::size_t used = 0, unauthenticated = 0, free_slot = kMaxClients, oldest = kMaxClients;
+  for (std::size_t i = 0; i < kMaxClients; ++i) {
+    const auto& s = slots_[i];
+    if (!s) {
+      if (free_slot == kMaxClients) free_slot = i;
+      continue;
+    }
+    if (s->feed() != feed) continue;
+    ++used;
+    if (s->awaiting_auth()) {
+      ++unauthenticated;
+      if (oldest == kMaxClients || s->connected_ns() < slots_[oldest]->connected_ns()) oldest = i;
+    }
+  }
+  if (feed) return used < opt_.max_feed_clients ? free_slot : kMaxClients;
+  // A newcomer must authenticate too: it may take the place of the oldest that has not.
+  const bool full = used >= opt_.max_clients || free_slot == kMaxClients;
+  if ((full || unauthenticated >= opt_.max_unauthenticated) && oldest != kMaxClients) {
+    auto keep = slots_[oldest];
+    keep->close(CloseReason::evicted);
+    return oldest;
+  }
+  return full ? kMaxClients : free_slot;
+}
+
+void ControlServer::count_connected() {
+  int control = 0, feed = 0;
+  for (const auto& s : slots_)
+    if (s) ++(s->feed() ? feed : control);
+  pipe_.netstats.connected.store(control);
+  pipe_.netstats.feed_connected.store(feed);
+}
+
 void ControlServer::release(std::size_t slot) {
   pipe_.subscriptions[slot].store(0, std::memory_order_release);
   if (slots_[slot]) {
     // Keep the session alive until its handlers have run: they hold their own reference.
     slots_[slot].reset();
   }
-  int used = 0;
-  for (const auto& s : slots_) used += s ? 1 : 0;
-  pipe_.netstats.connected.store(used);
+  count_connected();
 }
 
 void ControlServer::wait_stream() {

@@ -8,9 +8,14 @@
 //   - a line longer than max_line is answered "ERR too_long"; a client that sends nothing and
 //     streams nothing for idle_timeout is closed;
 //   - with a token, every command before a successful AUTH gets "ERR auth"; after
-//     max_auth_failures failed AUTHs the client is closed.
+//     max_auth_failures failed AUTHs the client is closed. Failed AUTHs are also limited per
+//     address and overall (auth_limiter.hpp): beyond that, "ERR auth_rate" without a comparison. A client not yet authenticated has
+//     auth_timeout to authenticate and kMaxLinesBeforeAuth lines to do it in; at most
+//     max_unauthenticated such clients at once, and a new one takes the place of the oldest, so
+//     that sockets which never authenticate cannot hold the slots of those that do.
 // Optionally a second, read-only port serves the fused NMEA to anything that connects, without
-// commands (a chart plotter such as OpenCPN reads NMEA over TCP and sends nothing).
+// commands (a chart plotter such as OpenCPN reads NMEA over TCP and sends nothing). Its clients
+// have their own limit, max_feed_clients: they never take the control port's slots.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
@@ -22,6 +27,7 @@
 #include <memory>
 #include <string>
 
+#include "usv_fusiond/auth_limiter.hpp"
 #include "usv_fusiond/handler_memory.hpp"
 #include "usv_fusiond/pipeline.hpp"
 
@@ -35,8 +41,13 @@ struct ServerOptions {
   std::size_t client_buffer = 65536; // bytes queued per client before it counts as slow
   std::size_t max_line = 256;        // longest command line
   int max_auth_failures = 3;
+  double auth_timeout_s = 10.0;      // from connecting to a successful AUTH, when a token is set
+  std::size_t max_unauthenticated = 4;  // control clients not yet authenticated, at once
+  std::size_t max_feed_clients = 8;  // NMEA feed clients, apart from max_clients
   double feed_hz = 0.0;              // the NMEA feed port's rate (0: every state)
 };
+
+inline constexpr int kMaxLinesBeforeAuth = 16;  // a client that sends more without AUTH is closed
 
 class Session;
 
@@ -60,6 +71,10 @@ class ControlServer {
   void drain_stream();
   void sweep();
   void release(std::size_t slot);
+  /// A free slot for a new client of the control port or the feed, or kMaxClients when it must
+  /// be refused; may close the oldest unauthenticated control client to make room.
+  std::size_t admit(bool feed);
+  void count_connected();
 
   boost::asio::io_context& io_;
   boost::asio::ip::tcp::acceptor acceptor_;
@@ -71,6 +86,7 @@ class ControlServer {
   boost::asio::posix::stream_descriptor stream_fd_;
   boost::asio::steady_timer sweep_timer_;
   std::array<std::shared_ptr<Session>, kMaxClients> slots_;
+  AuthLimiter auth_limiter_;
   std::uint64_t wake_value_ = 0;
   std::uint32_t generation_ = 0;
   bool stopping_ = false;

@@ -62,7 +62,8 @@ struct Options {
   std::string listen, token_file, record, config, status = "auto", port_file, nmea_listen;
   bool insecure = false, autostart = false, no_realtime = false, no_mlock = false, lenient = false;
   double rate_hz = 10.0, idle_timeout_s = 300.0, write_timeout_s = 10.0, reconnect_max_s = 1.0, nmea_rate_hz = 0.0;
-  std::size_t max_clients = 16, client_buffer = 65536;
+  std::size_t max_clients = 16, client_buffer = 65536, max_feed_clients = 8, max_unauthenticated = 4;
+  double auth_timeout_s = 10.0;
   int rt_base = 10;
   int cpu = -1;
 };
@@ -192,6 +193,14 @@ static int program_main(int argc, char** argv) {
           "HZ"));
   app.add_option("--rate", o.rate_hz, "fused output rate [Hz] (the grid fuse_log --rate uses)")->check(CLI::Range(0.1, 200.0));
   app.add_option("--max-clients", o.max_clients, "most control clients at once (1..64)")->check(CLI::Range(1, 64));
+  auto* max_feed_option = app.add_option("--max-feed-clients", o.max_feed_clients,
+                 "most NMEA feed clients at once, apart from --max-clients (0..48; the two add up to 64 at most)")
+      ->check(CLI::Range(0, 48));
+  app.add_option("--max-unauthenticated", o.max_unauthenticated,
+                 "most control clients not yet authenticated at once; a new one replaces the oldest (1..64)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--auth-timeout", o.auth_timeout_s, "close a client that has not authenticated this long after connecting [s]")
+      ->check(CLI::Range(0.1, 600.0));
   app.add_option("--idle-timeout", o.idle_timeout_s, "close a client that sends and streams nothing for this long [s]")
       ->check(CLI::Range(0.1, 86400.0));
   app.add_option("--write-timeout", o.write_timeout_s, "drop a client whose write makes no progress for this long [s]")
@@ -295,6 +304,17 @@ static int program_main(int argc, char** argv) {
   sopt.write_timeout_s = o.write_timeout_s;
   sopt.client_buffer = o.client_buffer;
   sopt.feed_hz = o.nmea_rate_hz;
+  sopt.max_feed_clients = o.max_feed_clients;
+  sopt.max_unauthenticated = o.max_unauthenticated;
+  sopt.auth_timeout_s = o.auth_timeout_s;
+  // The two limits share the 64 slots: the feed's default yields to a larger --max-clients.
+  if (o.max_clients + o.max_feed_clients > kMaxClients && max_feed_option->count() == 0)
+    sopt.max_feed_clients = kMaxClients - o.max_clients;
+  else if (o.max_clients + o.max_feed_clients > kMaxClients && !o.nmea_listen.empty()) {
+    std::cerr << kProgram << ": --max-clients " << o.max_clients << " and --max-feed-clients " << o.max_feed_clients
+              << " add up to more than " << kMaxClients << "\n";
+    return 2;
+  }
   info.auth_required = !sopt.token.empty();
   info.output_rate_hz = o.rate_hz;
 

@@ -103,7 +103,11 @@ struct OutputStats {
 struct NetStats {
   Counter accepted, rejected_busy, dropped_slow, timed_out, auth_failures, auth_drops;
   Counter commands, errors, too_long, stream_lines, bytes_sent, closed, internal_errors;
-  std::atomic<int> connected{0};
+  Counter auth_timeouts;          // closed for not authenticating in time (or in few enough lines)
+  Counter unauth_evicted;         // unauthenticated, closed to make room for a newer client
+  Counter auth_rate_limited;      // AUTHs refused unread: too many failures lately
+  Counter feed_accepted, feed_rejected;  // the NMEA feed port's
+  std::atomic<int> connected{0}, feed_connected{0};
 };
 
 /// NavState without Eigen members (trivially copyable, for SeqLock).

@@ -80,6 +80,12 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.bytes_sent = n.bytes_sent.get();
   s.closed = n.closed.get();
   s.internal_errors = n.internal_errors.get();
+  s.auth_timeouts = n.auth_timeouts.get();
+  s.unauth_evicted = n.unauth_evicted.get();
+  s.auth_rate_limited = n.auth_rate_limited.get();
+  s.feed_clients = n.feed_connected.load();
+  s.feed_accepted = n.feed_accepted.get();
+  s.feed_rejected = n.feed_rejected.get();
   for (int i = 0; i < kNumTasks; ++i) s.tasks[static_cast<std::size_t>(i)] = p.tasks[i].view();
   s.info = info;
   return s;
@@ -229,6 +235,9 @@ std::string status_json(const StatusData& s) {
                {"timed_out", s.timed_out},
                {"auth_failures", s.auth_failures},
                {"auth_drops", s.auth_drops},
+               {"auth_timeouts", s.auth_timeouts},
+               {"unauthenticated_evicted", s.unauth_evicted},
+               {"auth_rate_limited", s.auth_rate_limited},
                {"closed", s.closed},
                {"internal_errors", s.internal_errors},
                {"commands", s.commands},
@@ -236,6 +245,8 @@ std::string status_json(const StatusData& s) {
                {"too_long", s.too_long},
                {"stream_lines", s.stream_lines},
                {"bytes_sent", s.bytes_sent}}},
+         {"feed",
+          json{{"connected", s.feed_clients}, {"accepted", s.feed_accepted}, {"rejected_busy", s.feed_rejected}}},
          {"tasks", tasks}};
   json state = json::parse(state_json(f, s.now_s), nullptr, /*allow_exceptions=*/false);
   j["state"] = state.is_discarded() ? json(nullptr) : std::move(state);
@@ -357,10 +368,10 @@ std::string render_status_screen(const StatusData& s, int width) {
        }(),
        static_cast<unsigned long long>(f.state_overflows), static_cast<unsigned long long>(f.record_overflows),
        static_cast<unsigned long long>(s.out_net_overflows));
-  line(out, width, "Clients  %d connected   accepted %llu   busy %llu   slow dropped %llu   idle %llu   auth failed %llu",
+  line(out, width, "Clients  %d connected   accepted %llu   busy %llu   slow dropped %llu   idle %llu   auth failed %llu limited %llu",
        s.clients, static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.rejected_busy),
        static_cast<unsigned long long>(s.dropped_slow), static_cast<unsigned long long>(s.timed_out),
-       static_cast<unsigned long long>(s.auth_failures));
+       static_cast<unsigned long long>(s.auth_failures), static_cast<unsigned long long>(s.auth_rate_limited));
   line(out, width, "%s", "");
   line(out, width, "%-12s %2s %-13s %9s %10s %9s %9s %9s %6s", "task", "PL", "policy", "period", "runs", "exec avg",
        "exec max", "resp max", "misses");
