@@ -57,6 +57,18 @@ constexpr const char* kProgram = "usv_fusiond";
 constexpr unsigned kDefaultBaud[kNumRoles] = {4800, 4800, 115200};
 constexpr double kMaxFeedHz = 200.0;
 
+constexpr int kShutdownSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGQUIT: return "SIGQUIT";
+    default: return "signal";
+  }
+}
+
 struct Options {
   std::string device[kNumRoles];
   std::string listen, token_file, record, config, status = "auto", port_file, nmea_listen;
@@ -334,12 +346,13 @@ static int program_main(int argc, char** argv) {
     info.record_path = escape_invalid_utf8(o.record);
   }
 
-  // Signals go to the main thread only (sigwait below); the tasks never see them.
+  // Signals go to the main thread only (sigwait below); the tasks never see them. Every signal
+  // that asks a process to end (a service manager's, a terminal's hangup) ends the record
+  // cleanly; a write to a closed pipe (a FIFO record whose reader left) is a write error.
   ::signal(SIGPIPE, SIG_IGN);
   sigset_t sigs;
   sigemptyset(&sigs);
-  sigaddset(&sigs, SIGINT);
-  sigaddset(&sigs, SIGTERM);
+  for (const int sig : kShutdownSignals) sigaddset(&sigs, sig);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
   if (!o.no_mlock) {
@@ -425,7 +438,7 @@ static int program_main(int argc, char** argv) {
 
   int sig = 0;
   sigwait(&sigs, &sig);
-  std::cerr << kProgram << ": " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ": shutting down\n";
+  std::cerr << kProgram << ": " << signal_name(sig) << ": shutting down\n";
 
   // Upstream first, so that everything received is fused, recorded and flushed.
   pipe->acquiring.store(false);

@@ -1,6 +1,7 @@
 // Fault tests of usv_fusiond's input side and process: a device removed and returned mid-run
 // (it reconnects; nothing is lost beyond the gap), a device missing at start, garbage and
-// oversized lines, NMEA over TCP with a reconnect, a log source, a clean shutdown with the
+// oversized lines, NMEA over TCP with a reconnect, a log source, a clean shutdown on every signal
+// that asks a process to end (SIGTERM, SIGINT, SIGHUP, SIGQUIT) with the
 // record flushed and complete, real-time scheduling refused (the EPERM fallback), and the
 // refusal to listen on a non-loopback address without a token.
 #include <gtest/gtest.h>
@@ -227,17 +228,17 @@ TEST(DaemonFaults, LogSourcePlaysEveryLineOfItsSensorFromStart) {
   EXPECT_EQ(d.terminate(), 0);
 }
 
-TEST(DaemonFaults, SigtermAndSigintFlushACompleteRecord) {
+TEST(DaemonFaults, EveryShutdownSignalFlushesACompleteRecord) {
   if (!have_programs()) GTEST_SKIP();
-  for (int sig : {SIGTERM, SIGINT}) {
-    Scratch dir(sig == SIGTERM ? "term" : "int");
+  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT}) {
+    Scratch dir("sig" + std::to_string(sig));
     write_log((dir / "in.log").string(), scenario_records(120.0));
     const std::string src = "log:" + (dir / "in.log").string() + "@40x";
     Daemon d(dir, {"--gps", src, "--compass", src, "--imu", src, "--autostart", "--record", (dir / "rec.log").string()});
     ASSERT_TRUE(d.ready()) << d.process().err();
     ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "imu"), "lines") > 1000; }, 20));
     d.process().signal(sig);  // mid-stream
-    ASSERT_EQ(d.process().wait(20), 0) << d.process().err();
+    ASSERT_EQ(d.process().wait(20), 0) << "signal " << sig << ": " << d.process().err();
     const std::string rec = slurp(dir / "rec.log");
     ASSERT_FALSE(rec.empty());
     EXPECT_EQ(rec.back(), '\n') << "the record ends with a complete line";
