@@ -174,8 +174,8 @@ void print_summary(const Pipeline& p, const DaemonInfo& info) {
             << "; stream lines " << s.stream_lines << " (" << s.out_net_overflows << " not delivered: queue full)\n";
   if (!info.record_path.empty())
     std::cerr << kProgram << ": recorded " << s.records << " sentences to " << info.record_path << " ("
-              << f.record_overflows << " record overflows, " << s.record_errors << " write errors"
-              << (s.record_failed ? ", WRITE FAILED" : "") << ")\n";
+              << f.record_overflows << " record overflows, " << s.record_errors << " write errors, " << s.records_lost
+              << " lost" << (s.record_failed ? "; WRITE FAILED: " + s.record_error : "") << ")\n";
 }
 
 }  // namespace
@@ -453,7 +453,8 @@ static int program_main(int argc, char** argv) {
   status.stop();
   threads[kTaskStatus].join();
   print_summary(*pipe, info);
-  return pipe->output.record_failed.load() ? 1 : 0;
+  const bool record_incomplete = pipe->output.record_failed.load() || pipe->output.record_lost.get() > 0;
+  return record_incomplete ? 1 : 0;
 }
 
 int main(int argc, char** argv) { return usv_fusion::program::guarded_main("usv_fusiond", argc, argv, program_main); }

@@ -96,8 +96,14 @@ struct DeviceStats {
 };
 
 struct OutputStats {
-  Counter states, json_lines, nmea_blocks, net_overflows, records, record_errors;
-  std::atomic<bool> recording{false}, record_failed{false};
+  Counter states, json_lines, nmea_blocks, net_overflows;
+  Counter records;          // sentences the record file has taken
+  Counter record_lost;      // sentences that never reached it (buffer full, or unwritten at the end)
+  Counter record_buffered;  // sentences waiting to be written (a level, not a count)
+  Counter record_errors;    // failed writes
+  std::atomic<bool> recording{false};
+  std::atomic<bool> record_failed{false};  // the last write failed: the record is not being written now
+  SeqLock<ErrorText> record_error;          // why
 };
 
 struct NetStats {

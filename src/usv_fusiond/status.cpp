@@ -65,6 +65,9 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.record_errors = p.output.record_errors.get();
   s.recording = p.output.recording.load();
   s.record_failed = p.output.record_failed.load();
+  s.records_lost = p.output.record_lost.get();
+  s.record_buffered = p.output.record_buffered.get();
+  if (s.record_failed) s.record_error = p.output.record_error.load().text;
   const NetStats& n = p.netstats;
   s.clients = n.connected.load();
   s.accepted = n.accepted.get();
@@ -225,8 +228,11 @@ std::string status_json(const StatusData& s) {
                {"recording", s.recording},
                {"record_path", s.info.record_path},
                {"records", s.records},
+               {"records_lost", s.records_lost},
+               {"record_buffered", s.record_buffered},
                {"record_errors", s.record_errors},
-               {"record_failed", s.record_failed}}},
+               {"record_failed", s.record_failed},
+               {"record_error", s.record_error}}},
          {"clients",
           json{{"connected", s.clients},
                {"accepted", s.accepted},
@@ -387,6 +393,9 @@ std::string render_status_screen(const StatusData& s, int width) {
          static_cast<unsigned long long>(t.deadline_misses));
   }
   if (!s.info.memory_locked) line(out, width, "memory not locked: %s", s.info.memory_note.c_str());
+  if (s.record_failed)
+    line(out, width, "RECORD NOT WRITTEN: %s (retrying; %llu sentences waiting, %llu lost)", s.record_error.c_str(),
+         static_cast<unsigned long long>(s.record_buffered), static_cast<unsigned long long>(s.records_lost));
   return out;
 }
 

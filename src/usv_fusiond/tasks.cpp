@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -117,23 +118,22 @@ OutputTask::~OutputTask() {
 }
 
 bool OutputTask::open_record(const std::string& path, const std::string& header, std::string& error) {
-  file_buffer_.resize(1 << 20);
-  record_.rdbuf()->pubsetbuf(file_buffer_.data(), static_cast<std::streamsize>(file_buffer_.size()));
-  record_.open(path, std::ios::binary | std::ios::trunc);
-  if (!record_) {
-    error = "cannot write the record log '" + path + "': " + std::strerror(errno);
+  record_ = std::make_unique<RecordFile>();
+  std::string why;
+  if (!record_->open(path, why)) {
+    error = "cannot write the record log '" + path + "': " + why;
+    record_.reset();
     return false;
   }
-  record_path_ = path;
-  writer_ = std::make_unique<usv_fusion::LogWriter>(record_);
   std::size_t b = 0;
   while (b < header.size()) {  // each header line as a comment
     const auto e = header.find('\n', b);
-    writer_->comment(std::string_view(header).substr(b, e == std::string::npos ? std::string::npos : e - b));
+    record_->comment(std::string_view(header).substr(b, e == std::string::npos ? std::string::npos : e - b));
     if (e == std::string::npos) break;
     b = e + 1;
   }
-  record_.flush();
+  record_->flush();
+  publish_record();
   pipe_.output.recording.store(true);
   return true;
 }
@@ -240,36 +240,44 @@ void OutputTask::drain_states() {
 void OutputTask::drain_records() {
   pipe_.records.consume_all([&](const LineItem& item) {
     if (release_ < 0) release_ = item.stamp_ns;
-    if (!writer_) return;
-    try {
-      writer_->write(item.t, role_name(item.source), item.sentence());
-      pipe_.output.records.add();
-    } catch (const std::exception&) {
-      pipe_.output.record_errors.add();
-    }
+    if (record_) record_->sentence(item.t, role_name(item.source), item.sentence());
   });
-  if (writer_ && !record_) pipe_.output.record_failed.store(true);
+  if (record_ && record_->wants_flush()) flush_record();
+  else if (record_) publish_record();
 }
 
 void OutputTask::flush_record() {
-  if (!writer_) return;
-  record_.flush();
-  if (!record_) pipe_.output.record_failed.store(true);
+  if (!record_) return;
+  record_->flush();
+  publish_record();
+}
+
+void OutputTask::publish_record() {
+  OutputStats& o = pipe_.output;
+  o.records.set(record_->written());
+  o.record_lost.set(record_->lost());
+  o.record_buffered.set(record_->buffered());
+  o.record_errors.set(record_->errors());
+  const bool failed = record_->error() != 0;
+  if (failed) {
+    ErrorText e;
+    e.set(std::strerror(record_->error()));
+    o.record_error.store(e);
+  }
+  o.record_failed.store(failed);
 }
 
 void OutputTask::close_record() {
-  if (!writer_) return;
-  writer_->comment("end of record: " + std::to_string(pipe_.output.records.get()) + " sentences");
-  record_.flush();
-  record_.close();
-  if (!record_) pipe_.output.record_failed.store(true);
-  // Make it durable: fsync through any descriptor of the file flushes its data.
-  const int fd = ::open(record_path_.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  writer_.reset();
+  if (!record_) return;
+  record_->flush();
+  // What is still buffered now is lost at close: the end line says so.
+  const std::uint64_t unwritten = record_->lost() + record_->buffered();
+  std::string end = "end of record: " + std::to_string(record_->written()) + " sentences";
+  if (unwritten > 0) end += ", " + std::to_string(unwritten) + " lost";
+  record_->comment(end);
+  record_->close();
+  publish_record();
+  record_.reset();
   pipe_.output.recording.store(false);
 }
 
@@ -292,6 +300,22 @@ void StatusTask::update_rates(std::int64_t now) {
   }
 }
 
+void StatusTask::report_record() {
+  const OutputStats& o = pipe_.output;
+  const bool failing = o.record_failed.load();
+  if (failing == record_failing_) return;
+  record_failing_ = failing;
+  const std::int64_t now = mono_ns();
+  if (failing) {
+    record_failing_since_ = now;
+    std::fprintf(stderr, "usv_fusiond: record: cannot write '%s': %s; retrying every second (%llu sentences lost so far)\n",
+                 info_.record_path.c_str(), o.record_error.load().text, static_cast<unsigned long long>(o.record_lost.get()));
+  } else {
+    std::fprintf(stderr, "usv_fusiond: record: writing again after %.1f s (%llu sentences lost so far)\n",
+                 ns_to_s(now - record_failing_since_), static_cast<unsigned long long>(o.record_lost.get()));
+  }
+}
+
 void StatusTask::run() {
   const std::string enter = "\x1b[?1049h\x1b[?25l", leave = "\x1b[?25h\x1b[?1049l";
   if (draw_) [[maybe_unused]] auto n = ::write(1, enter.data(), enter.size());
@@ -305,6 +329,7 @@ void StatusTask::run() {
       next += missed * period_ns_;
     }
     update_rates(start);
+    report_record();
     if (draw_) {
       const StatusData s = gather_status(pipe_, info_);
       std::string frame = "\x1b[H";

@@ -4,11 +4,11 @@
 //   data management (PL2): lines -> Replay (SampleDecoder + FusionEngine) -> states on the output
 //                          grid; forwards the raw lines to the record log
 //   output control (PL1):  states -> JSON lines / fused NMEA for the subscribed clients, decimated
-//                          per client; raw lines -> the record log (flushed every second)
+//                          per client; raw lines -> the record log (written every second,
+//                          never blocking: record_file.hpp)
 //   status display (PL0):  sensor rates; the terminal status screen, twice a second
 #include <atomic>
 #include <cstdint>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +20,7 @@
 #include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/replay/replay.hpp"
 #include "usv_fusiond/pipeline.hpp"
+#include "usv_fusiond/record_file.hpp"
 #include "usv_fusiond/status.hpp"
 
 namespace usv_fusiond {
@@ -63,14 +64,12 @@ class OutputTask {
   void drain_records();
   void flush_record();
   void close_record();
+  void publish_record();
 
   Pipeline& pipe_;
   std::atomic<bool> stop_{false};
   int timer_fd_ = -1;
-  std::string record_path_;
-  std::vector<char> file_buffer_;
-  std::ofstream record_;
-  std::unique_ptr<usv_fusion::LogWriter> writer_;
+  std::unique_ptr<RecordFile> record_;
   usv_fusion::output::NavJsonWriter json_;
   usv_fusion::output::NavNmeaComposer nmea_;
   NetItem item_;
@@ -87,6 +86,7 @@ class StatusTask {
 
  private:
   void update_rates(std::int64_t now);
+  void report_record();
 
   Pipeline& pipe_;
   const DaemonInfo& info_;
@@ -97,6 +97,8 @@ class StatusTask {
   std::int64_t t_hist_[kWindow] = {};
   std::uint64_t n_hist_[kNumRoles][kWindow] = {};
   int ticks_ = 0;
+  bool record_failing_ = false;
+  std::int64_t record_failing_since_ = 0;
 };
 
 }  // namespace usv_fusiond

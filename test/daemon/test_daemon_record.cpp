@@ -1,0 +1,118 @@
+// The record log when the disk will not take it: a device that is always full (every write
+// fails: counted, reported at once, nothing counted as recorded), and a file system that fills
+// up and then has room again (the record resumes, and the file is complete).
+#include <gtest/gtest.h>
+
+#include <sys/mount.h>
+
+#include "daemon/harness.hpp"
+#include "daemon/sentences.hpp"
+#include "usv_fusion/replay/log.hpp"
+
+using namespace daemon_test;
+
+namespace {
+
+bool have_programs() { return fs::exists(daemon_exe()); }
+
+nlohmann::json status_of(const Daemon& d) {
+  Conn c;
+  if (!c.connect(d.port())) return nlohmann::json::object();
+  return c.status();
+}
+
+/// A small tmpfs for the test's lifetime (needs CAP_SYS_ADMIN; the test is skipped without).
+class SmallDisk {
+ public:
+  SmallDisk(const fs::path& at, const std::string& size) : at_(at) {
+    fs::create_directories(at_);
+    mounted_ = ::mount("tmpfs", at_.c_str(), "tmpfs", 0, ("size=" + size).c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) ::umount2(at_.c_str(), MNT_DETACH);
+  }
+  bool mounted() const { return mounted_; }
+
+ private:
+  fs::path at_;
+  bool mounted_ = false;
+};
+
+/// Sentences in a record, every line checked.
+std::uint64_t sentences_in(const std::string& rec) {
+  std::istringstream in(rec);
+  usv_fusion::LogReader reader(in);
+  usv_fusion::LogLine line;
+  std::uint64_t n = 0;
+  while (reader.next(line)) {
+    EXPECT_TRUE(line.ok() && line.t) << "line " << line.line_no;
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(DaemonRecord, WriteFailuresAreCountedAndReportedAtOnce) {
+  if (!have_programs()) GTEST_SKIP();
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "needs /dev/full";
+  Scratch dir("devfull");
+  PtySensor gps(dir / "gps");
+  Daemon d(dir, {"--gps", (dir / "gps").string(), "--autostart", "--record", "/dev/full"});
+  ASSERT_TRUE(d.ready()) << d.process().err();
+  ASSERT_TRUE(eventually([&] { return device(status_of(d), "gps")["connected"] == true; }, 10));
+  constexpr int kLines = 50;
+  for (int i = 0; i < kLines; ++i) gps.line(gga(i));
+  ASSERT_TRUE(gps.drained());
+  ASSERT_TRUE(eventually([&] { return status_of(d)["output"].value("record_failed", false); }, 5))
+      << status_of(d)["output"].dump();
+  const auto out = status_of(d)["output"];
+  EXPECT_EQ(u64(out, "records"), 0u) << "nothing reached the file: " << out.dump();
+  EXPECT_GE(u64(out, "record_errors"), 1u);
+  EXPECT_NE(out.value("record_error", "").find("No space"), std::string::npos) << out.dump();
+  // On stderr while it happens, not only in the summary at exit.
+  EXPECT_TRUE(eventually([&] { return d.process().err().find("record: cannot write '/dev/full'") != std::string::npos; }, 5))
+      << d.process().err();
+  EXPECT_EQ(d.terminate(), 1) << "an incomplete record is a failed run";
+  const std::string err = d.process().err();
+  EXPECT_NE(err.find("recorded 0 sentences"), std::string::npos) << err;
+  EXPECT_NE(err.find(std::to_string(kLines) + " lost"), std::string::npos) << err;
+}
+
+TEST(DaemonRecord, DiskFullThenSpaceReturnsAndTheRecordResumesComplete) {
+  if (!have_programs()) GTEST_SKIP();
+  Scratch dir("diskfull");
+  SmallDisk disk(dir / "disk", "4m");
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here";
+  // Leave 64 KiB free: the record fills it within a second or two.
+  {
+    std::ofstream filler(dir / "disk" / "filler", std::ios::binary);
+    const std::string block(64 << 10, 'x');
+    for (int i = 0; i < 63; ++i) filler.write(block.data(), static_cast<std::streamsize>(block.size()));
+  }
+  const auto recs = scenario_records(60.0);
+  write_log((dir / "in.log").string(), recs);
+  const std::string src = "log:" + (dir / "in.log").string() + "@10x";
+  const fs::path rec = dir / "disk" / "rec.log";
+  Daemon d(dir, {"--gps", src, "--compass", src, "--imu", src, "--autostart", "--record", rec.string()});
+  ASSERT_TRUE(d.ready()) << d.process().err();
+  ASSERT_TRUE(eventually([&] { return status_of(d)["output"].value("record_failed", false); }, 20))
+      << status_of(d)["output"].dump();
+  EXPECT_TRUE(eventually([&] { return d.process().err().find("record: cannot write") != std::string::npos; }, 5));
+  fs::remove(dir / "disk" / "filler");  // space returns
+  ASSERT_TRUE(eventually([&] { return !status_of(d)["output"].value("record_failed", true); }, 5))
+      << status_of(d)["output"].dump();
+  EXPECT_TRUE(eventually([&] { return d.process().err().find("record: writing again") != std::string::npos; }, 5));
+  // Every sentence of the log, then the end.
+  ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "imu"), "lines") > 0 &&
+                                      u64(status_of(d)["fusion"], "lines") == recs.size(); }, 30));
+  ASSERT_TRUE(eventually([&] { return u64(status_of(d)["output"], "records") == recs.size(); }, 5))
+      << status_of(d)["output"].dump();
+  EXPECT_EQ(d.terminate(), 0) << d.process().err();
+  const std::string text = slurp(rec);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(sentences_in(text), recs.size());
+  EXPECT_NE(text.find("# end of record: " + std::to_string(recs.size()) + " sentences\n"), std::string::npos);
+  EXPECT_NE(d.process().err().find(", 0 lost"), std::string::npos) << d.process().err();
+}
