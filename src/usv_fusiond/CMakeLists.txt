@@ -8,7 +8,7 @@ if(NOT yaml-cpp_FOUND)
 endif()
 
 # Its headers sit beside its sources and are included as "usv_fusiond/<name>.hpp" (from src/).
-add_executable(usv_fusiond main.cpp acquisition.cpp control_server.cpp status.cpp tasks.cpp)
+add_executable(usv_fusiond main.cpp acquisition.cpp control_server.cpp record_task.cpp status.cpp tasks.cpp)
 target_include_directories(usv_fusiond PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(usv_fusiond PRIVATE usv_fusion::engine usv_fusion_warnings Boost::boost
                       nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)

@@ -37,6 +37,7 @@
 #include "usv_fusiond/parse_util.hpp"
 #include "usv_fusiond/pipeline.hpp"
 #include "usv_fusiond/realtime.hpp"
+#include "usv_fusiond/record_task.hpp"
 #include "usv_fusiond/status.hpp"
 #include "usv_fusiond/tasks.hpp"
 #include "usv_fusiond/utf8_text.hpp"
@@ -332,6 +333,7 @@ static int program_main(int argc, char** argv) {
 
   auto pipe = std::make_unique<Pipeline>();
   OutputTask output(*pipe);
+  RecordTask record(*pipe);
   if (!o.record.empty()) {
     std::string header = "usv_fusiond " + info.version + " record log, started " + utc_now_iso() +
                          "\n<t> <source> <sentence>; t is the receive time, CLOCK_MONOTONIC seconds";
@@ -339,7 +341,7 @@ static int program_main(int argc, char** argv) {
       if (info.configured[static_cast<std::size_t>(r)])
         header += std::string("\n") + role_name(r) + ": " + info.device_text[static_cast<std::size_t>(r)];
     std::string err;
-    if (!output.open_record(o.record, header, err)) {
+    if (!record.open(o.record, header, err)) {
       std::cerr << kProgram << ": " << err << "\n";
       return 2;
     }
@@ -393,6 +395,10 @@ static int program_main(int argc, char** argv) {
   threads[kTaskFusion].start("usv-fusion", [&] { fusion.run(); });
   threads[kTaskOutput].start("usv-output", [&] { output.run(); });
   threads[kTaskStatus].start("usv-status", [&] { status.run(); });
+  // The record's thread keeps normal scheduling and is not pinned with --cpu: a slow disk must
+  // hold back nothing but the record.
+  TaskThread record_thread;
+  if (!o.record.empty()) record_thread.start("usv-record", [&] { record.run(); });
 
   if (o.cpu >= 0) {
     cpu_set_t set;
@@ -448,6 +454,8 @@ static int program_main(int argc, char** argv) {
   threads[kTaskFusion].join();
   output.stop();
   threads[kTaskOutput].join();
+  record.stop();
+  record_thread.join();
   server.stop();
   threads[kTaskCommand].join();
   status.stop();

@@ -2,7 +2,8 @@
 // What the five tasks share: the bounded lock-free queues between them, their wake-ups, and the
 // counters and snapshots that STATUS and the status screen read. Each counter has one writer.
 //
-//   acquisition (PL3) --lines--> fusion (PL2) --states, records--> output (PL1) --net--> command (PL4)
+//   acquisition (PL3) --lines--> fusion (PL2) --states--> output (PL1) --net--> command (PL4)
+//                                       \--records--> the record's thread (normal scheduling)
 //
 // A full queue never blocks its producer: the item is dropped and counted.
 #include <boost/lockfree/spsc_queue.hpp>
@@ -226,9 +227,9 @@ struct Pipeline {
   boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<8192>> lines;     // acquisition -> fusion
   boost::lockfree::spsc_queue<StateItem, boost::lockfree::capacity<1024>> states;   // fusion -> output
   static constexpr std::size_t kRecordCapacity = 16384;
-  boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<kRecordCapacity>> records;  // fusion -> output
+  boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<kRecordCapacity>> records;  // fusion -> record
   boost::lockfree::spsc_queue<NetItem, boost::lockfree::capacity<1024>> net;        // output -> command
-  Wakeup fusion_wake, output_wake, net_wake;
+  Wakeup fusion_wake, output_wake, net_wake, record_wake;
 
   SeqLock<FusionSnapshot> fusion;
   std::array<DeviceStats, kNumRoles> devices;

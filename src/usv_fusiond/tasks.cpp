@@ -2,8 +2,6 @@
 #include "usv_fusiond/tasks.hpp"
 
 #include <poll.h>
-#include <sys/timerfd.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -87,10 +85,11 @@ void FusionTask::drain() {
     }
   });
   if (release < 0) return;
-  // The output task is woken for states at once; records alone wait for the next state, its 1 s
-  // flush or a quarter-full queue (one wake-up per line would cost more than all the rest).
+  // The output task is woken for states at once; the record's thread for a quarter-full queue,
+  // else its 1 s timer takes the lines (one wake-up per line would cost more than all the rest).
+  if (pushed_) pipe_.output_wake.notify();
   const std::size_t records_pending = Pipeline::kRecordCapacity - pipe_.records.write_available();
-  if (pushed_ || records_pending >= kRecordWakeThreshold) pipe_.output_wake.notify();
+  if (records_pending >= kRecordWakeThreshold) pipe_.record_wake.notify();
   publish();
   pipe_.tasks[kTaskFusion].record(release, start, mono_ns());
 }
@@ -109,33 +108,6 @@ void FusionTask::publish() {
 
 OutputTask::OutputTask(Pipeline& pipe) : pipe_(pipe) {
   for (auto& k : last_k_) k = std::numeric_limits<std::int64_t>::min();
-  timer_fd_ = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
-}
-
-OutputTask::~OutputTask() {
-  close_record();
-  if (timer_fd_ >= 0) ::close(timer_fd_);
-}
-
-bool OutputTask::open_record(const std::string& path, const std::string& header, std::string& error) {
-  record_ = std::make_unique<RecordFile>();
-  std::string why;
-  if (!record_->open(path, why)) {
-    error = "cannot write the record log '" + path + "': " + why;
-    record_.reset();
-    return false;
-  }
-  std::size_t b = 0;
-  while (b < header.size()) {  // each header line as a comment
-    const auto e = header.find('\n', b);
-    record_->comment(std::string_view(header).substr(b, e == std::string::npos ? std::string::npos : e - b));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
-  record_->flush();
-  publish_record();
-  pipe_.output.recording.store(true);
-  return true;
 }
 
 void OutputTask::stop() {
@@ -144,35 +116,20 @@ void OutputTask::stop() {
 }
 
 void OutputTask::run() {
-  if (timer_fd_ >= 0) {  // flush the record once a second, on absolute deadlines
-    itimerspec its{};
-    const std::int64_t first = (mono_ns() / 1000000000LL + 1) * 1000000000LL;
-    its.it_value = to_timespec(first);
-    its.it_interval.tv_sec = 1;
-    ::timerfd_settime(timer_fd_, TFD_TIMER_ABSTIME, &its, nullptr);
-  }
-  pollfd pfd[2] = {{pipe_.output_wake.fd(), POLLIN, 0}, {timer_fd_, POLLIN, 0}};
+  pollfd pfd{pipe_.output_wake.fd(), POLLIN, 0};
   for (;;) {
-    const int rc = ::poll(pfd, timer_fd_ >= 0 ? 2 : 1, -1);
+    const int rc = ::poll(&pfd, 1, -1);
     if (rc < 0 && errno != EINTR) break;
     const std::int64_t start = mono_ns();
     release_ = -1;
     pipe_.output_wake.drain();
     drain_states();
-    drain_records();
     if (release_ >= 0) pipe_.tasks[kTaskOutput].record(release_, start, mono_ns());
-    if (timer_fd_ >= 0 && (pfd[1].revents & POLLIN)) {
-      std::uint64_t expirations = 0;
-      [[maybe_unused]] const ssize_t n = ::read(timer_fd_, &expirations, sizeof expirations);
-      flush_record();
-    }
     if (stop_.load(std::memory_order_acquire)) {
       drain_states();
-      drain_records();
       break;
     }
   }
-  close_record();
 }
 
 void OutputTask::drain_states() {
@@ -235,50 +192,6 @@ void OutputTask::drain_states() {
     }
   });
   if (pushed) pipe_.net_wake.notify();
-}
-
-void OutputTask::drain_records() {
-  pipe_.records.consume_all([&](const LineItem& item) {
-    if (release_ < 0) release_ = item.stamp_ns;
-    if (record_) record_->sentence(item.t, role_name(item.source), item.sentence());
-  });
-  if (record_ && record_->wants_flush()) flush_record();
-  else if (record_) publish_record();
-}
-
-void OutputTask::flush_record() {
-  if (!record_) return;
-  record_->flush();
-  publish_record();
-}
-
-void OutputTask::publish_record() {
-  OutputStats& o = pipe_.output;
-  o.records.set(record_->written());
-  o.record_lost.set(record_->lost());
-  o.record_buffered.set(record_->buffered());
-  o.record_errors.set(record_->errors());
-  const bool failed = record_->error() != 0;
-  if (failed) {
-    ErrorText e;
-    e.set(std::strerror(record_->error()));
-    o.record_error.store(e);
-  }
-  o.record_failed.store(failed);
-}
-
-void OutputTask::close_record() {
-  if (!record_) return;
-  record_->flush();
-  // What is still buffered now is lost at close: the end line says so.
-  const std::uint64_t unwritten = record_->lost() + record_->buffered();
-  std::string end = "end of record: " + std::to_string(record_->written()) + " sentences";
-  if (unwritten > 0) end += ", " + std::to_string(unwritten) + " lost";
-  record_->comment(end);
-  record_->close();
-  publish_record();
-  record_.reset();
-  pipe_.output.recording.store(false);
 }
 
 // ---- status display ----------------------------------------------------------------------

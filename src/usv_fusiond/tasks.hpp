@@ -2,10 +2,9 @@
 // Three of the five tasks (DESIGN.md, real-time task table); acquisition (PL3) and command
 // response (PL4) have their own headers.
 //   data management (PL2): lines -> Replay (SampleDecoder + FusionEngine) -> states on the output
-//                          grid; forwards the raw lines to the record log
+//                          grid; forwards the raw lines to the record log (record_task.hpp)
 //   output control (PL1):  states -> JSON lines / fused NMEA for the subscribed clients, decimated
-//                          per client; raw lines -> the record log (written every second,
-//                          never blocking: record_file.hpp)
+//                          per client
 //   status display (PL0):  sensor rates; the terminal status screen, twice a second
 #include <atomic>
 #include <cstdint>
@@ -20,7 +19,6 @@
 #include "usv_fusion/replay/log.hpp"
 #include "usv_fusion/replay/replay.hpp"
 #include "usv_fusiond/pipeline.hpp"
-#include "usv_fusiond/record_file.hpp"
 #include "usv_fusiond/status.hpp"
 
 namespace usv_fusiond {
@@ -52,24 +50,14 @@ class FusionTask {
 class OutputTask {
  public:
   explicit OutputTask(Pipeline& pipe);
-  ~OutputTask();
-  /// Opens the record log (before the tasks start); false with a reason when it cannot.
-  bool open_record(const std::string& path, const std::string& header, std::string& error);
   void run();
   void stop();
-  std::uint64_t records_written() const { return pipe_.output.records.get(); }
 
  private:
   void drain_states();
-  void drain_records();
-  void flush_record();
-  void close_record();
-  void publish_record();
 
   Pipeline& pipe_;
   std::atomic<bool> stop_{false};
-  int timer_fd_ = -1;
-  std::unique_ptr<RecordFile> record_;
   usv_fusion::output::NavJsonWriter json_;
   usv_fusion::output::NavNmeaComposer nmea_;
   NetItem item_;

@@ -1,9 +1,14 @@
 // The record log when the disk will not take it: a device that is always full (every write
 // fails: counted, reported at once, nothing counted as recorded), and a file system that fills
-// up and then has room again (the record resumes, and the file is complete).
+// up and then has room again (the record resumes, and the file is complete), and a FIFO whose
+// reader stops (the streams and shutdown go on; the lines that could not wait are counted).
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
+
+#include <cmath>
 
 #include "daemon/harness.hpp"
 #include "daemon/sentences.hpp"
@@ -115,4 +120,41 @@ TEST(DaemonRecord, DiskFullThenSpaceReturnsAndTheRecordResumesComplete) {
   EXPECT_EQ(sentences_in(text), recs.size());
   EXPECT_NE(text.find("# end of record: " + std::to_string(recs.size()) + " sentences\n"), std::string::npos);
   EXPECT_NE(d.process().err().find(", 0 lost"), std::string::npos) << d.process().err();
+}
+
+TEST(DaemonRecord, AStalledFifoHoldsBackNeitherTheStreamsNorShutdown) {
+  if (!have_programs()) GTEST_SKIP();
+  Scratch dir("fifo");
+  const fs::path fifo = dir / "rec.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // A reader that opens the FIFO and never reads: its 64 KiB fill within a second.
+  const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  ASSERT_GE(reader, 0);
+  write_log((dir / "in.log").string(), scenario_records(120.0));
+  const std::string src = "log:" + (dir / "in.log").string() + "@10x";
+  Daemon d(dir, {"--gps", src, "--compass", src, "--imu", src, "--autostart", "--record", fifo.string()});
+  ASSERT_TRUE(d.ready()) << d.process().err();
+  Conn c;
+  ASSERT_TRUE(c.connect(d.port()));
+  ASSERT_EQ(c.command("STREAM json"), "OK stream json");
+  // The 10 Hz grid of receive times: every state comes, on the grid, while the record waits.
+  std::vector<double> ts;
+  const double until = mono_s() + 5.0;
+  while (mono_s() < until)
+    if (auto l = c.line(0.5); l && !l->empty() && (*l)[0] == '{') {
+      const auto j = nlohmann::json::parse(*l);
+      ts.push_back(j["t"].get<double>());
+    }
+  EXPECT_GE(ts.size(), 40u) << "the stream stalled behind the record";
+  std::size_t gaps = 0;
+  for (std::size_t i = 1; i < ts.size(); ++i)
+    if (std::abs(ts[i] - ts[i - 1] - 0.1) > 1e-6) ++gaps;
+  EXPECT_EQ(gaps, 0u);
+  const auto out = c.status()["output"];
+  EXPECT_GT(u64(out, "record_buffered") + u64(out, "records_lost"), 0u) << out.dump();
+  const double t0 = mono_s();
+  EXPECT_EQ(d.terminate(10.0), 1) << "exits, and says the record is incomplete: " << d.process().err();
+  EXPECT_LT(mono_s() - t0, 5.0);
+  EXPECT_NE(d.process().err().find(" lost"), std::string::npos);
+  ::close(reader);
 }
