@@ -14,6 +14,7 @@
 #include "usv_fusiond/command.hpp"
 #include "usv_fusiond/handler_memory.hpp"
 #include "usv_fusiond/line_assembler.hpp"
+#include "usv_fusiond/read_pacer.hpp"
 
 namespace asio = boost::asio;
 using asio::ip::tcp;
@@ -38,7 +39,13 @@ enum class CloseReason { quit, peer, error, slow, idle, auth, auth_timeout, evic
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(ControlServer& server, tcp::socket socket, std::size_t slot, bool feed)
-      : srv_(server), socket_(std::move(socket)), slot_(slot), lines_(server.opt_.max_line), feed_(feed) {
+      : srv_(server),
+        socket_(std::move(socket)),
+        read_timer_(server.io_),
+        slot_(slot),
+        lines_(server.opt_.max_line),
+        feed_(feed),
+        pacer_(mono_ns()) {
     pending_.reserve(server.opt_.client_buffer);
     inflight_.reserve(server.opt_.client_buffer);
     connected_ns_ = last_input_ns_ = mono_ns();
@@ -101,6 +108,7 @@ class Session : public std::enable_shared_from_this<Session> {
     boost::system::error_code ec;
     socket_.shutdown(tcp::socket::shutdown_both, ec);
     socket_.close(ec);
+    read_timer_.cancel();
     srv_.release(slot_);
   }
 
@@ -127,12 +135,27 @@ class Session : public std::enable_shared_from_this<Session> {
     if (closed_) return;
     const std::int64_t start = mono_ns();
     if (ec) return close(ec == asio::error::eof ? CloseReason::peer : CloseReason::error);
-    if (feed_) return read();
-    lines_.feed(std::string_view(rbuf_.data(), n), [this](std::string_view line, bool too_long) {
-      if (!closed_ && !quitting_) handle(line, too_long);
-    });
+    pacer_.read(n, pace(), start);
+    if (!feed_)
+      lines_.feed(std::string_view(rbuf_.data(), n), [this](std::string_view line, bool too_long) {
+        if (!closed_ && !quitting_) handle(line, too_long);
+      });
     srv_.pipe_.tasks[kTaskCommand].record(start, start, mono_ns());
-    if (!closed_ && !quitting_) read();
+    if (!closed_ && !quitting_) read_when_paced();
+  }
+
+  const PaceLimits& pace() const { return authenticated_ && !feed_ ? kAuthenticatedPace : kUnauthenticatedPace; }
+
+  /// Reads again at once, or once the client is within its pace (its bytes wait in the socket).
+  void read_when_paced() {
+    const std::int64_t wait = pacer_.wait_ns(pace(), mono_ns());
+    if (wait <= 0) return read();
+    srv_.pipe_.netstats.reads_paced.add();
+    read_timer_.expires_after(std::chrono::nanoseconds(wait));
+    auto self = shared_from_this();
+    read_timer_.async_wait(bind_memory(timer_mem_, [self](const boost::system::error_code& ec) {
+      if (!ec && !self->closed_ && !self->quitting_) self->read();
+    }));
   }
 
   void handle(std::string_view line, bool too_long) {
@@ -152,6 +175,7 @@ class Session : public std::enable_shared_from_this<Session> {
     const CommandError e = parse_command(line, c);
     if (e == CommandError::empty) return;  // a blank line is not a command, and does not count as activity
     last_input_ns_ = mono_ns();
+    pacer_.command(last_input_ns_);
     n.commands.add();
     if (!authenticated_ && (e != CommandError::none || c.verb != Verb::auth)) {
       // Before AUTH nothing but a well-formed AUTH is looked at.
@@ -261,8 +285,9 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   ControlServer& srv_;
-  HandlerMemory read_mem_, write_mem_;  // declared before the socket: they outlive its operations
+  HandlerMemory read_mem_, write_mem_, timer_mem_;  // declared before the socket: they outlive its operations
   tcp::socket socket_;
+  asio::steady_timer read_timer_;
   std::size_t slot_;
   LineAssembler lines_;
   std::array<char, 1024> rbuf_{};
@@ -272,6 +297,7 @@ class Session : public std::enable_shared_from_this<Session> {
   int auth_failures_ = 0, lines_before_auth_ = 0;
   AddressKey peer_{};
   bool feed_ = false;
+  ReadPacer pacer_;
   StreamFormat format_ = StreamFormat::off;
   std::int64_t connected_ns_ = 0, last_input_ns_ = 0, write_start_ns_ = 0;
 };
@@ -285,7 +311,9 @@ ControlServer::ControlServer(asio::io_context& io, tcp::acceptor acceptor, Pipel
       status_json_(std::move(status_json)),
       state_json_(std::move(state_json)),
       stream_fd_(io, ::dup(pipe.net_wake.fd())),
-      sweep_timer_(io) {
+      sweep_timer_(io),
+      accept_timer_(io),
+      feed_accept_timer_(io) {
   if (opt_.max_clients > kMaxClients) opt_.max_clients = kMaxClients;
   if (opt_.max_clients < 1) opt_.max_clients = 1;
   opt_.max_feed_clients = std::min(opt_.max_feed_clients, kMaxClients - opt_.max_clients);
@@ -316,6 +344,8 @@ void ControlServer::stop() {
     if (feed_acceptor_) feed_acceptor_->close(ec);
     stream_fd_.close(ec);
     sweep_timer_.cancel();
+    accept_timer_.cancel();
+    feed_accept_timer_.cancel();
     for (auto& s : slots_)
       if (s) {
         auto keep = s;
@@ -328,7 +358,11 @@ void ControlServer::stop() {
 void ControlServer::accept(tcp::acceptor& acceptor, bool feed) {
   acceptor.async_accept([this, &acceptor, feed](const boost::system::error_code& ec, tcp::socket socket) {
     if (stopping_) return;
-    if (!ec) {
+    if (ec) {  // EMFILE and the like: at once again would spin at the highest priority
+      pipe_.netstats.accept_errors.add();
+      return accept_later(acceptor, feed, kAcceptErrorBackoff);
+    }
+    {
       const std::int64_t start = mono_ns();
       const std::size_t slot = admit(feed);
       boost::system::error_code ignored;
@@ -353,7 +387,25 @@ void ControlServer::accept(tcp::acceptor& acceptor, bool feed) {
       }
       pipe_.tasks[kTaskCommand].record(start, start, mono_ns());
     }
+    AcceptWindow& w = feed ? feed_window_ : control_window_;
+    const std::int64_t now = mono_ns();
+    if (now - w.start_ns >= kAcceptWindowNs) {
+      w.start_ns = now;
+      w.count = 0;
+    }
+    if (++w.count >= kMaxAcceptsPerSecond) {  // the rest wait in the kernel's backlog
+      pipe_.netstats.accepts_paced.add();
+      return accept_later(acceptor, feed, std::chrono::nanoseconds(w.start_ns + kAcceptWindowNs - now));
+    }
     accept(acceptor, feed);
+  });
+}
+
+void ControlServer::accept_later(tcp::acceptor& acceptor, bool feed, std::chrono::nanoseconds delay) {
+  asio::steady_timer& t = feed ? feed_accept_timer_ : accept_timer_;
+  t.expires_after(delay);
+  t.async_wait([this, &acceptor, feed](const boost::system::error_code& ec) {
+    if (!ec && !stopping_) accept(acceptor, feed);
   });
 }
 

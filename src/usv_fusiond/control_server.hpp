@@ -14,7 +14,10 @@
 //     max_unauthenticated such clients at once, and a new one takes the place of the oldest, so
 //     that sockets which never authenticate cannot hold the slots of those that do.
 // Optionally a second, read-only port serves the fused NMEA to anything that connects, without
-// commands (a chart plotter such as OpenCPN reads NMEA over TCP and sends nothing). Its clients
+// commands (a chart plotter such as OpenCPN reads NMEA over TCP and sends nothing).
+// No client can keep this task, the highest in priority, busy: each is read at a bounded pace
+// (read_pacer.hpp: bytes and commands per second, far less before AUTH), and accepting is
+// bounded per second. Its clients
 // have their own limit, max_feed_clients: they never take the control port's slots.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -22,6 +25,7 @@
 #include <boost/asio/steady_timer.hpp>
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -48,6 +52,11 @@ struct ServerOptions {
 };
 
 inline constexpr int kMaxLinesBeforeAuth = 16;  // a client that sends more without AUTH is closed
+// Accepting, per port: at most this many a second (the rest wait in the kernel's backlog), and
+// a pause after a failed accept (EMFILE: the descriptors are all in use).
+inline constexpr int kMaxAcceptsPerSecond = 100;
+inline constexpr std::chrono::milliseconds kAcceptErrorBackoff{100};
+inline constexpr std::int64_t kAcceptWindowNs = 1000000000LL;  // the window of kMaxAcceptsPerSecond
 
 class Session;
 
@@ -67,6 +76,7 @@ class ControlServer {
  private:
   friend class Session;
   void accept(boost::asio::ip::tcp::acceptor& acceptor, bool feed);
+  void accept_later(boost::asio::ip::tcp::acceptor& acceptor, bool feed, std::chrono::nanoseconds delay);
   void wait_stream();
   void drain_stream();
   void sweep();
@@ -84,7 +94,12 @@ class ControlServer {
   std::function<std::string()> status_json_, state_json_;
   HandlerMemory stream_mem_;  // before stream_fd_: it outlives the descriptor's operation
   boost::asio::posix::stream_descriptor stream_fd_;
-  boost::asio::steady_timer sweep_timer_;
+  boost::asio::steady_timer sweep_timer_, accept_timer_, feed_accept_timer_;
+  struct AcceptWindow {
+    std::int64_t start_ns = 0;
+    int count = 0;
+  };
+  AcceptWindow control_window_, feed_window_;
   std::array<std::shared_ptr<Session>, kMaxClients> slots_;
   AuthLimiter auth_limiter_;
   std::uint64_t wake_value_ = 0;

@@ -113,6 +113,8 @@ struct NetStats {
   Counter auth_timeouts;          // closed for not authenticating in time (or in few enough lines)
   Counter unauth_evicted;         // unauthenticated, closed to make room for a newer client
   Counter auth_rate_limited;      // AUTHs refused unread: too many failures lately
+  Counter reads_paced;            // reads put off: a client past its bytes or commands per second
+  Counter accepts_paced, accept_errors;  // accepting put off: too many per second; accept() failed
   Counter feed_accepted, feed_rejected;  // the NMEA feed port's
   std::atomic<int> connected{0}, feed_connected{0};
 };

@@ -86,6 +86,9 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.auth_timeouts = n.auth_timeouts.get();
   s.unauth_evicted = n.unauth_evicted.get();
   s.auth_rate_limited = n.auth_rate_limited.get();
+  s.reads_paced = n.reads_paced.get();
+  s.accepts_paced = n.accepts_paced.get();
+  s.accept_errors = n.accept_errors.get();
   s.feed_clients = n.feed_connected.load();
   s.feed_accepted = n.feed_accepted.get();
   s.feed_rejected = n.feed_rejected.get();
@@ -244,6 +247,9 @@ std::string status_json(const StatusData& s) {
                {"auth_timeouts", s.auth_timeouts},
                {"unauthenticated_evicted", s.unauth_evicted},
                {"auth_rate_limited", s.auth_rate_limited},
+               {"reads_paced", s.reads_paced},
+               {"accepts_paced", s.accepts_paced},
+               {"accept_errors", s.accept_errors},
                {"closed", s.closed},
                {"internal_errors", s.internal_errors},
                {"commands", s.commands},

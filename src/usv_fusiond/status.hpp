@@ -55,6 +55,7 @@ struct StatusData {
   std::uint64_t commands = 0, command_errors = 0, too_long = 0, stream_lines = 0, bytes_sent = 0, closed = 0;
   std::uint64_t internal_errors = 0;  // a reply that could not be composed (answered "ERR internal")
   std::uint64_t auth_timeouts = 0, unauth_evicted = 0, auth_rate_limited = 0;
+  std::uint64_t reads_paced = 0, accepts_paced = 0, accept_errors = 0;
   int feed_clients = 0;
   std::uint64_t feed_accepted = 0, feed_rejected = 0;
   std::array<TaskStatsView, kNumTasks> tasks;

@@ -13,6 +13,7 @@
 #include "usv_fusiond/endpoint.hpp"
 #include "usv_fusiond/line_assembler.hpp"
 #include "usv_fusiond/pipeline.hpp"
+#include "usv_fusiond/read_pacer.hpp"
 #include "usv_fusiond/utf8_text.hpp"
 
 using namespace usv_fusiond;
@@ -193,6 +194,21 @@ TEST(Utf8Text, EscapesEveryByteOutsideWellFormedUtf8) {
   EXPECT_EQ(escape_invalid_utf8("\xed\xa0\x80"), "\\xED\\xA0\\x80") << "a surrogate";
   EXPECT_EQ(escape_invalid_utf8("\xf0\x9f\x9a\xa4"), "\xf0\x9f\x9a\xa4") << "a boat";
   EXPECT_TRUE(is_valid_utf8(escape_invalid_utf8("\x80\x81\xf5")));
+}
+
+TEST(ReadPacer, ABurstThenTheRateAndACommandWindow) {
+  constexpr std::int64_t kS = ReadPacer::kNsPerS;
+  const PaceLimits lim{1000.0, 4000.0, 3};
+  ReadPacer p(0);
+  p.read(4000, lim, 0);
+  EXPECT_EQ(p.wait_ns(lim, 0), 0) << "the burst";
+  p.read(500, lim, 0);
+  EXPECT_NEAR(static_cast<double>(p.wait_ns(lim, 0)), 0.5 * kS, 1e3) << "500 bytes over, at 1000 B/s";
+  EXPECT_EQ(p.wait_ns(lim, kS / 2 + 1), 0);
+  ReadPacer q(0);
+  for (int i = 0; i < 3; ++i) q.command(0);
+  EXPECT_EQ(q.wait_ns(lim, kS / 4), kS - kS / 4) << "the rest of the window";
+  EXPECT_EQ(q.wait_ns(lim, kS), 0);
 }
 
 TEST(DaemonLineAssembler, SplitsAnyChunkingAndStripsCr) {
