@@ -144,10 +144,12 @@ struct Port {
     return n;
   }
 
-  /// Writes one sentence whole, or drops it (counted) if the port stays full for 200 ms.
+  /// Writes one sentence whole, or drops it (counted) if the port stays full for 200 ms; one
+  /// already begun gets 2 s to finish (its reader may be gone for good), and none outlasts a stop.
   void write_sentence(const std::string& s) {
     std::size_t off = 0;
-    const std::int64_t give_up = mono_ns() + 200000000LL;
+    const std::int64_t start = mono_ns();
+    constexpr std::int64_t kGiveUpNs = 200000000LL, kGiveUpBegunNs = 2000000000LL;
     while (off < s.size()) {
       const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
       if (n > 0) {
@@ -155,7 +157,8 @@ struct Port {
         continue;
       }
       if (n < 0 && errno != EAGAIN && errno != EINTR) break;
-      if (mono_ns() > give_up && off == 0) break;  // never started: drop it whole
+      const std::int64_t waited = mono_ns() - start;
+      if (g_stop.load() || waited > (off == 0 ? kGiveUpNs : kGiveUpBegunNs)) break;
       pollfd p{fd, POLLOUT, 0};
       ::poll(&p, 1, 10);
     }

@@ -393,3 +393,19 @@ TEST(DaemonFaults, StatusScreenOnlyOnATerminal) {
     EXPECT_NE(out.find("\x1b[?1049l"), std::string::npos) << "the terminal is restored at exit";
   }
 }
+
+TEST(DaemonFaults, EmulatorExitsOnSigtermWhenNothingReadsItsPorts) {
+  if (!fs::exists(emulator_exe())) GTEST_SKIP();
+  Scratch dir("emustop");
+  // No daemon: the IMU's pty fills, and a sentence is left partly written.
+  Process emu;
+  ASSERT_TRUE(emu.start({emulator_exe().string(), "--pty", "--imu", (dir / "imu").string(), "--rate-scale", "20",
+                         "--duration", "0", "--stats", (dir / "emu.json").string()},
+                        dir / "emu.out", dir / "emu.err"));
+  ASSERT_TRUE(eventually([&] { return fs::exists(dir / "imu"); }, 10)) << emu.err();
+  sleep_s(3.0);  // at 20x the IMU's rate the pty's buffers fill in well under that
+  const double t0 = mono_s();
+  emu.signal(SIGTERM);
+  EXPECT_NE(emu.wait(10.0), -1) << "still running 10 s after SIGTERM";
+  EXPECT_LT(mono_s() - t0, 5.0);
+}
