@@ -37,8 +37,10 @@
 #include "usv_fusiond/parse_util.hpp"
 #include "usv_fusiond/pipeline.hpp"
 #include "usv_fusiond/realtime.hpp"
+#include "usv_fusiond/record_task.hpp"
 #include "usv_fusiond/status.hpp"
 #include "usv_fusiond/tasks.hpp"
+#include "usv_fusiond/utf8_text.hpp"
 
 #ifndef USV_FUSION_VERSION
 #define USV_FUSION_VERSION "unknown"
@@ -54,13 +56,27 @@ constexpr const char* kProgram = "usv_fusiond";
 
 // NMEA 0183's rate for the GPS and the compass; a VectorNav VN-100's factory rate for the IMU.
 constexpr unsigned kDefaultBaud[kNumRoles] = {4800, 4800, 115200};
+constexpr double kMaxFeedHz = 200.0;
+
+constexpr int kShutdownSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGQUIT: return "SIGQUIT";
+    default: return "signal";
+  }
+}
 
 struct Options {
   std::string device[kNumRoles];
   std::string listen, token_file, record, config, status = "auto", port_file, nmea_listen;
   bool insecure = false, autostart = false, no_realtime = false, no_mlock = false, lenient = false;
   double rate_hz = 10.0, idle_timeout_s = 300.0, write_timeout_s = 10.0, reconnect_max_s = 1.0, nmea_rate_hz = 0.0;
-  std::size_t max_clients = 16, client_buffer = 65536;
+  std::size_t max_clients = 16, client_buffer = 65536, max_feed_clients = 8, max_unauthenticated = 4;
+  double auth_timeout_s = 10.0;
   int rt_base = 10;
   int cpu = -1;
 };
@@ -159,8 +175,8 @@ void print_summary(const Pipeline& p, const DaemonInfo& info) {
             << "; stream lines " << s.stream_lines << " (" << s.out_net_overflows << " not delivered: queue full)\n";
   if (!info.record_path.empty())
     std::cerr << kProgram << ": recorded " << s.records << " sentences to " << info.record_path << " ("
-              << f.record_overflows << " record overflows, " << s.record_errors << " write errors"
-              << (s.record_failed ? ", WRITE FAILED" : "") << ")\n";
+              << f.record_overflows << " record overflows, " << s.record_errors << " write errors, " << s.records_lost
+              << " lost" << (s.record_failed ? "; WRITE FAILED: " + s.record_error : "") << ")\n";
 }
 
 }  // namespace
@@ -178,9 +194,26 @@ static int program_main(int argc, char** argv) {
   app.add_flag("--insecure", o.insecure, "allow a non-loopback listen address without a token");
   app.add_option("--nmea-listen", o.nmea_listen,
                  "also serve the fused NMEA, read-only and without commands, on HOST:PORT (for chart plotters)");
-  app.add_option("--nmea-rate", o.nmea_rate_hz, "rate of that feed [Hz] (default: every state)")->check(CLI::Range(0.0, 200.0));
+  app.add_option("--nmea-rate", o.nmea_rate_hz, "rate of that feed [Hz], 0.001..200 (default 0: every state)")
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            double hz = 0.0;
+            if (!v.empty() && v.find_first_not_of("0.") == std::string::npos && v.find('0') != std::string::npos) return {};
+            if (!parse_positive_decimal(v, hz) || hz < kMinStreamHz || hz > kMaxFeedHz)
+              return "the rate must be 0 (every state) or a decimal from 0.001 to 200";
+            return {};
+          },
+          "HZ"));
   app.add_option("--rate", o.rate_hz, "fused output rate [Hz] (the grid fuse_log --rate uses)")->check(CLI::Range(0.1, 200.0));
   app.add_option("--max-clients", o.max_clients, "most control clients at once (1..64)")->check(CLI::Range(1, 64));
+  auto* max_feed_option = app.add_option("--max-feed-clients", o.max_feed_clients,
+                 "most NMEA feed clients at once, apart from --max-clients (0..48; the two add up to 64 at most)")
+      ->check(CLI::Range(0, 48));
+  app.add_option("--max-unauthenticated", o.max_unauthenticated,
+                 "most control clients not yet authenticated at once; a new one replaces the oldest (1..64)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--auth-timeout", o.auth_timeout_s, "close a client that has not authenticated this long after connecting [s]")
+      ->check(CLI::Range(0.1, 600.0));
   app.add_option("--idle-timeout", o.idle_timeout_s, "close a client that sends and streams nothing for this long [s]")
       ->check(CLI::Range(0.1, 86400.0));
   app.add_option("--write-timeout", o.write_timeout_s, "drop a client whose write makes no progress for this long [s]")
@@ -220,7 +253,8 @@ static int program_main(int argc, char** argv) {
       return 2;
     }
     info.configured[static_cast<std::size_t>(r)] = true;
-    info.device_text[static_cast<std::size_t>(r)] = o.device[r];
+    // Paths are bytes; what STATUS and the screen show must be UTF-8.
+    info.device_text[static_cast<std::size_t>(r)] = escape_invalid_utf8(o.device[r]);
     info.device_kind[static_cast<std::size_t>(r)] = d.spec.kind;
     devices.push_back(d);
   }
@@ -283,11 +317,23 @@ static int program_main(int argc, char** argv) {
   sopt.write_timeout_s = o.write_timeout_s;
   sopt.client_buffer = o.client_buffer;
   sopt.feed_hz = o.nmea_rate_hz;
+  sopt.max_feed_clients = o.max_feed_clients;
+  sopt.max_unauthenticated = o.max_unauthenticated;
+  sopt.auth_timeout_s = o.auth_timeout_s;
+  // The two limits share the 64 slots: the feed's default yields to a larger --max-clients.
+  if (o.max_clients + o.max_feed_clients > kMaxClients && max_feed_option->count() == 0)
+    sopt.max_feed_clients = kMaxClients - o.max_clients;
+  else if (o.max_clients + o.max_feed_clients > kMaxClients && !o.nmea_listen.empty()) {
+    std::cerr << kProgram << ": --max-clients " << o.max_clients << " and --max-feed-clients " << o.max_feed_clients
+              << " add up to more than " << kMaxClients << "\n";
+    return 2;
+  }
   info.auth_required = !sopt.token.empty();
   info.output_rate_hz = o.rate_hz;
 
   auto pipe = std::make_unique<Pipeline>();
   OutputTask output(*pipe);
+  RecordTask record(*pipe);
   if (!o.record.empty()) {
     std::string header = "usv_fusiond " + info.version + " record log, started " + utc_now_iso() +
                          "\n<t> <source> <sentence>; t is the receive time, CLOCK_MONOTONIC seconds";
@@ -295,19 +341,20 @@ static int program_main(int argc, char** argv) {
       if (info.configured[static_cast<std::size_t>(r)])
         header += std::string("\n") + role_name(r) + ": " + info.device_text[static_cast<std::size_t>(r)];
     std::string err;
-    if (!output.open_record(o.record, header, err)) {
+    if (!record.open(o.record, header, err)) {
       std::cerr << kProgram << ": " << err << "\n";
       return 2;
     }
-    info.record_path = o.record;
+    info.record_path = escape_invalid_utf8(o.record);
   }
 
-  // Signals go to the main thread only (sigwait below); the tasks never see them.
+  // Signals go to the main thread only (sigwait below); the tasks never see them. Every signal
+  // that asks a process to end (a service manager's, a terminal's hangup) ends the record
+  // cleanly; a write to a closed pipe (a FIFO record whose reader left) is a write error.
   ::signal(SIGPIPE, SIG_IGN);
   sigset_t sigs;
   sigemptyset(&sigs);
-  sigaddset(&sigs, SIGINT);
-  sigaddset(&sigs, SIGTERM);
+  for (const int sig : kShutdownSignals) sigaddset(&sigs, sig);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
   if (!o.no_mlock) {
@@ -348,6 +395,10 @@ static int program_main(int argc, char** argv) {
   threads[kTaskFusion].start("usv-fusion", [&] { fusion.run(); });
   threads[kTaskOutput].start("usv-output", [&] { output.run(); });
   threads[kTaskStatus].start("usv-status", [&] { status.run(); });
+  // The record's thread keeps normal scheduling and is not pinned with --cpu: a slow disk must
+  // hold back nothing but the record.
+  TaskThread record_thread;
+  if (!o.record.empty()) record_thread.start("usv-record", [&] { record.run(); });
 
   if (o.cpu >= 0) {
     cpu_set_t set;
@@ -393,7 +444,7 @@ static int program_main(int argc, char** argv) {
 
   int sig = 0;
   sigwait(&sigs, &sig);
-  std::cerr << kProgram << ": " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ": shutting down\n";
+  std::cerr << kProgram << ": " << signal_name(sig) << ": shutting down\n";
 
   // Upstream first, so that everything received is fused, recorded and flushed.
   pipe->acquiring.store(false);
@@ -403,12 +454,15 @@ static int program_main(int argc, char** argv) {
   threads[kTaskFusion].join();
   output.stop();
   threads[kTaskOutput].join();
+  record.stop();
+  record_thread.join();
   server.stop();
   threads[kTaskCommand].join();
   status.stop();
   threads[kTaskStatus].join();
   print_summary(*pipe, info);
-  return pipe->output.record_failed.load() ? 1 : 0;
+  const bool record_incomplete = pipe->output.record_failed.load() || pipe->output.record_lost.get() > 0;
+  return record_incomplete ? 1 : 0;
 }
 
 int main(int argc, char** argv) { return usv_fusion::program::guarded_main("usv_fusiond", argc, argv, program_main); }

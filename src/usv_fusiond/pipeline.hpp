@@ -2,11 +2,13 @@
 // What the five tasks share: the bounded lock-free queues between them, their wake-ups, and the
 // counters and snapshots that STATUS and the status screen read. Each counter has one writer.
 //
-//   acquisition (PL3) --lines--> fusion (PL2) --states, records--> output (PL1) --net--> command (PL4)
+//   acquisition (PL3) --lines--> fusion (PL2) --states--> output (PL1) --net--> command (PL4)
+//                                       \--records--> the record's thread (normal scheduling)
 //
 // A full queue never blocks its producer: the item is dropped and counted.
 #include <boost/lockfree/spsc_queue.hpp>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -95,14 +97,26 @@ struct DeviceStats {
 };
 
 struct OutputStats {
-  Counter states, json_lines, nmea_blocks, net_overflows, records, record_errors;
-  std::atomic<bool> recording{false}, record_failed{false};
+  Counter states, json_lines, nmea_blocks, net_overflows;
+  Counter records;          // sentences the record file has taken
+  Counter record_lost;      // sentences that never reached it (buffer full, or unwritten at the end)
+  Counter record_buffered;  // sentences waiting to be written (a level, not a count)
+  Counter record_errors;    // failed writes
+  std::atomic<bool> recording{false};
+  std::atomic<bool> record_failed{false};  // the last write failed: the record is not being written now
+  SeqLock<ErrorText> record_error;          // why
 };
 
 struct NetStats {
   Counter accepted, rejected_busy, dropped_slow, timed_out, auth_failures, auth_drops;
-  Counter commands, errors, too_long, stream_lines, bytes_sent, closed;
-  std::atomic<int> connected{0};
+  Counter commands, errors, too_long, stream_lines, bytes_sent, closed, internal_errors;
+  Counter auth_timeouts;          // closed for not authenticating in time (or in few enough lines)
+  Counter unauth_evicted;         // unauthenticated, closed to make room for a newer client
+  Counter auth_rate_limited;      // AUTHs refused unread: too many failures lately
+  Counter reads_paced;            // reads put off: a client past its bytes or commands per second
+  Counter accepts_paced, accept_errors;  // accepting put off: too many per second; accept() failed
+  Counter feed_accepted, feed_rejected;  // the NMEA feed port's
+  std::atomic<int> connected{0}, feed_connected{0};
 };
 
 /// NavState without Eigen members (trivially copyable, for SeqLock).
@@ -191,7 +205,10 @@ struct FusionSnapshot {
 /// generation (30 bits) that changes whenever the slot's client or subscription changes.
 inline std::uint64_t pack_subscription(StreamFormat f, double hz, std::uint32_t generation) {
   if (f == StreamFormat::off) return 0;
-  const auto mhz = static_cast<std::uint64_t>(std::llround(hz * 1000.0)) & 0xFFFFFFFFull;
+  // A positive rate never packs to 0 ("every state"); the parsers reject what is below 1 mHz.
+  constexpr double kMaxMhz = 4294967295.0;
+  std::uint64_t mhz = 0;
+  if (hz > 0.0) mhz = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(std::min(hz * 1000.0, kMaxMhz))));
   return static_cast<std::uint64_t>(f) | (mhz << 2) | (static_cast<std::uint64_t>(generation & 0x3FFFFFFFu) << 34);
 }
 inline StreamFormat subscription_format(std::uint64_t s) { return static_cast<StreamFormat>(s & 3u); }
@@ -212,9 +229,9 @@ struct Pipeline {
   boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<8192>> lines;     // acquisition -> fusion
   boost::lockfree::spsc_queue<StateItem, boost::lockfree::capacity<1024>> states;   // fusion -> output
   static constexpr std::size_t kRecordCapacity = 16384;
-  boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<kRecordCapacity>> records;  // fusion -> output
+  boost::lockfree::spsc_queue<LineItem, boost::lockfree::capacity<kRecordCapacity>> records;  // fusion -> record
   boost::lockfree::spsc_queue<NetItem, boost::lockfree::capacity<1024>> net;        // output -> command
-  Wakeup fusion_wake, output_wake, net_wake;
+  Wakeup fusion_wake, output_wake, net_wake, record_wake;
 
   SeqLock<FusionSnapshot> fusion;
   std::array<DeviceStats, kNumRoles> devices;

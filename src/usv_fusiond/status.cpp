@@ -10,6 +10,7 @@
 #include "usv_fusion/nmea/messages.hpp"
 #include "usv_fusion/output/json_line.hpp"
 #include "usv_fusiond/clock.hpp"
+#include "usv_fusiond/utf8_text.hpp"
 
 namespace usv_fusiond {
 
@@ -52,7 +53,7 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
     const std::int64_t last = d.last_line_ns.load();
     o.age_s = last > 0 ? ns_to_s(now - last) : -1.0;
     if (!o.connected && o.opens > 0 && !o.finished) o.down_s = ns_to_s(now - d.down_since_ns.load());
-    o.last_error = d.last_error.load().text;
+    o.last_error = escape_invalid_utf8(d.last_error.load().text);  // a path, perhaps cut mid-character
     s.devices.push_back(std::move(o));
   }
   s.fusion = p.fusion.load();
@@ -64,6 +65,9 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.record_errors = p.output.record_errors.get();
   s.recording = p.output.recording.load();
   s.record_failed = p.output.record_failed.load();
+  s.records_lost = p.output.record_lost.get();
+  s.record_buffered = p.output.record_buffered.get();
+  if (s.record_failed) s.record_error = p.output.record_error.load().text;
   const NetStats& n = p.netstats;
   s.clients = n.connected.load();
   s.accepted = n.accepted.get();
@@ -78,6 +82,16 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.stream_lines = n.stream_lines.get();
   s.bytes_sent = n.bytes_sent.get();
   s.closed = n.closed.get();
+  s.internal_errors = n.internal_errors.get();
+  s.auth_timeouts = n.auth_timeouts.get();
+  s.unauth_evicted = n.unauth_evicted.get();
+  s.auth_rate_limited = n.auth_rate_limited.get();
+  s.reads_paced = n.reads_paced.get();
+  s.accepts_paced = n.accepts_paced.get();
+  s.accept_errors = n.accept_errors.get();
+  s.feed_clients = n.feed_connected.load();
+  s.feed_accepted = n.feed_accepted.get();
+  s.feed_rejected = n.feed_rejected.get();
   for (int i = 0; i < kNumTasks; ++i) s.tasks[static_cast<std::size_t>(i)] = p.tasks[i].view();
   s.info = info;
   return s;
@@ -217,8 +231,11 @@ std::string status_json(const StatusData& s) {
                {"recording", s.recording},
                {"record_path", s.info.record_path},
                {"records", s.records},
+               {"records_lost", s.records_lost},
+               {"record_buffered", s.record_buffered},
                {"record_errors", s.record_errors},
-               {"record_failed", s.record_failed}}},
+               {"record_failed", s.record_failed},
+               {"record_error", s.record_error}}},
          {"clients",
           json{{"connected", s.clients},
                {"accepted", s.accepted},
@@ -227,15 +244,27 @@ std::string status_json(const StatusData& s) {
                {"timed_out", s.timed_out},
                {"auth_failures", s.auth_failures},
                {"auth_drops", s.auth_drops},
+               {"auth_timeouts", s.auth_timeouts},
+               {"unauthenticated_evicted", s.unauth_evicted},
+               {"auth_rate_limited", s.auth_rate_limited},
+               {"reads_paced", s.reads_paced},
+               {"accepts_paced", s.accepts_paced},
+               {"accept_errors", s.accept_errors},
                {"closed", s.closed},
+               {"internal_errors", s.internal_errors},
                {"commands", s.commands},
                {"errors", s.command_errors},
                {"too_long", s.too_long},
                {"stream_lines", s.stream_lines},
                {"bytes_sent", s.bytes_sent}}},
+         {"feed",
+          json{{"connected", s.feed_clients}, {"accepted", s.feed_accepted}, {"rejected_busy", s.feed_rejected}}},
          {"tasks", tasks}};
-  j["state"] = json::parse(state_json(f, s.now_s));
-  return j.dump();
+  json state = json::parse(state_json(f, s.now_s), nullptr, /*allow_exceptions=*/false);
+  j["state"] = state.is_discarded() ? json(nullptr) : std::move(state);
+  // Every text was made UTF-8 where it was gathered; should one slip through, it is replaced
+  // (U+FFFD) rather than thrown.
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 namespace {
@@ -351,10 +380,10 @@ std::string render_status_screen(const StatusData& s, int width) {
        }(),
        static_cast<unsigned long long>(f.state_overflows), static_cast<unsigned long long>(f.record_overflows),
        static_cast<unsigned long long>(s.out_net_overflows));
-  line(out, width, "Clients  %d connected   accepted %llu   busy %llu   slow dropped %llu   idle %llu   auth failed %llu",
+  line(out, width, "Clients  %d connected   accepted %llu   busy %llu   slow dropped %llu   idle %llu   auth failed %llu limited %llu",
        s.clients, static_cast<unsigned long long>(s.accepted), static_cast<unsigned long long>(s.rejected_busy),
        static_cast<unsigned long long>(s.dropped_slow), static_cast<unsigned long long>(s.timed_out),
-       static_cast<unsigned long long>(s.auth_failures));
+       static_cast<unsigned long long>(s.auth_failures), static_cast<unsigned long long>(s.auth_rate_limited));
   line(out, width, "%s", "");
   line(out, width, "%-12s %2s %-13s %9s %10s %9s %9s %9s %6s", "task", "PL", "policy", "period", "runs", "exec avg",
        "exec max", "resp max", "misses");
@@ -370,6 +399,9 @@ std::string render_status_screen(const StatusData& s, int width) {
          static_cast<unsigned long long>(t.deadline_misses));
   }
   if (!s.info.memory_locked) line(out, width, "memory not locked: %s", s.info.memory_note.c_str());
+  if (s.record_failed)
+    line(out, width, "RECORD NOT WRITTEN: %s (retrying; %llu sentences waiting, %llu lost)", s.record_error.c_str(),
+         static_cast<unsigned long long>(s.record_buffered), static_cast<unsigned long long>(s.records_lost));
   return out;
 }
 

@@ -2,12 +2,11 @@
 #include "usv_fusiond/tasks.hpp"
 
 #include <poll.h>
-#include <sys/timerfd.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -86,10 +85,11 @@ void FusionTask::drain() {
     }
   });
   if (release < 0) return;
-  // The output task is woken for states at once; records alone wait for the next state, its 1 s
-  // flush or a quarter-full queue (one wake-up per line would cost more than all the rest).
+  // The output task is woken for states at once; the record's thread for a quarter-full queue,
+  // else its 1 s timer takes the lines (one wake-up per line would cost more than all the rest).
+  if (pushed_) pipe_.output_wake.notify();
   const std::size_t records_pending = Pipeline::kRecordCapacity - pipe_.records.write_available();
-  if (pushed_ || records_pending >= kRecordWakeThreshold) pipe_.output_wake.notify();
+  if (records_pending >= kRecordWakeThreshold) pipe_.record_wake.notify();
   publish();
   pipe_.tasks[kTaskFusion].record(release, start, mono_ns());
 }
@@ -108,34 +108,6 @@ void FusionTask::publish() {
 
 OutputTask::OutputTask(Pipeline& pipe) : pipe_(pipe) {
   for (auto& k : last_k_) k = std::numeric_limits<std::int64_t>::min();
-  timer_fd_ = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
-}
-
-OutputTask::~OutputTask() {
-  close_record();
-  if (timer_fd_ >= 0) ::close(timer_fd_);
-}
-
-bool OutputTask::open_record(const std::string& path, const std::string& header, std::string& error) {
-  file_buffer_.resize(1 << 20);
-  record_.rdbuf()->pubsetbuf(file_buffer_.data(), static_cast<std::streamsize>(file_buffer_.size()));
-  record_.open(path, std::ios::binary | std::ios::trunc);
-  if (!record_) {
-    error = "cannot write the record log '" + path + "': " + std::strerror(errno);
-    return false;
-  }
-  record_path_ = path;
-  writer_ = std::make_unique<usv_fusion::LogWriter>(record_);
-  std::size_t b = 0;
-  while (b < header.size()) {  // each header line as a comment
-    const auto e = header.find('\n', b);
-    writer_->comment(std::string_view(header).substr(b, e == std::string::npos ? std::string::npos : e - b));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
-  record_.flush();
-  pipe_.output.recording.store(true);
-  return true;
 }
 
 void OutputTask::stop() {
@@ -144,35 +116,20 @@ void OutputTask::stop() {
 }
 
 void OutputTask::run() {
-  if (timer_fd_ >= 0) {  // flush the record once a second, on absolute deadlines
-    itimerspec its{};
-    const std::int64_t first = (mono_ns() / 1000000000LL + 1) * 1000000000LL;
-    its.it_value = to_timespec(first);
-    its.it_interval.tv_sec = 1;
-    ::timerfd_settime(timer_fd_, TFD_TIMER_ABSTIME, &its, nullptr);
-  }
-  pollfd pfd[2] = {{pipe_.output_wake.fd(), POLLIN, 0}, {timer_fd_, POLLIN, 0}};
+  pollfd pfd{pipe_.output_wake.fd(), POLLIN, 0};
   for (;;) {
-    const int rc = ::poll(pfd, timer_fd_ >= 0 ? 2 : 1, -1);
+    const int rc = ::poll(&pfd, 1, -1);
     if (rc < 0 && errno != EINTR) break;
     const std::int64_t start = mono_ns();
     release_ = -1;
     pipe_.output_wake.drain();
     drain_states();
-    drain_records();
     if (release_ >= 0) pipe_.tasks[kTaskOutput].record(release_, start, mono_ns());
-    if (timer_fd_ >= 0 && (pfd[1].revents & POLLIN)) {
-      std::uint64_t expirations = 0;
-      [[maybe_unused]] const ssize_t n = ::read(timer_fd_, &expirations, sizeof expirations);
-      flush_record();
-    }
     if (stop_.load(std::memory_order_acquire)) {
       drain_states();
-      drain_records();
       break;
     }
   }
-  close_record();
 }
 
 void OutputTask::drain_states() {
@@ -237,42 +194,6 @@ void OutputTask::drain_states() {
   if (pushed) pipe_.net_wake.notify();
 }
 
-void OutputTask::drain_records() {
-  pipe_.records.consume_all([&](const LineItem& item) {
-    if (release_ < 0) release_ = item.stamp_ns;
-    if (!writer_) return;
-    try {
-      writer_->write(item.t, role_name(item.source), item.sentence());
-      pipe_.output.records.add();
-    } catch (const std::exception&) {
-      pipe_.output.record_errors.add();
-    }
-  });
-  if (writer_ && !record_) pipe_.output.record_failed.store(true);
-}
-
-void OutputTask::flush_record() {
-  if (!writer_) return;
-  record_.flush();
-  if (!record_) pipe_.output.record_failed.store(true);
-}
-
-void OutputTask::close_record() {
-  if (!writer_) return;
-  writer_->comment("end of record: " + std::to_string(pipe_.output.records.get()) + " sentences");
-  record_.flush();
-  record_.close();
-  if (!record_) pipe_.output.record_failed.store(true);
-  // Make it durable: fsync through any descriptor of the file flushes its data.
-  const int fd = ::open(record_path_.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  writer_.reset();
-  pipe_.output.recording.store(false);
-}
-
 // ---- status display ----------------------------------------------------------------------
 
 StatusTask::StatusTask(Pipeline& pipe, const DaemonInfo& info, bool draw, double period_s)
@@ -292,6 +213,22 @@ void StatusTask::update_rates(std::int64_t now) {
   }
 }
 
+void StatusTask::report_record() {
+  const OutputStats& o = pipe_.output;
+  const bool failing = o.record_failed.load();
+  if (failing == record_failing_) return;
+  record_failing_ = failing;
+  const std::int64_t now = mono_ns();
+  if (failing) {
+    record_failing_since_ = now;
+    std::fprintf(stderr, "usv_fusiond: record: cannot write '%s': %s; retrying every second (%llu sentences lost so far)\n",
+                 info_.record_path.c_str(), o.record_error.load().text, static_cast<unsigned long long>(o.record_lost.get()));
+  } else {
+    std::fprintf(stderr, "usv_fusiond: record: writing again after %.1f s (%llu sentences lost so far)\n",
+                 ns_to_s(now - record_failing_since_), static_cast<unsigned long long>(o.record_lost.get()));
+  }
+}
+
 void StatusTask::run() {
   const std::string enter = "\x1b[?1049h\x1b[?25l", leave = "\x1b[?25h\x1b[?1049l";
   if (draw_) [[maybe_unused]] auto n = ::write(1, enter.data(), enter.size());
@@ -305,6 +242,7 @@ void StatusTask::run() {
       next += missed * period_ns_;
     }
     update_rates(start);
+    report_record();
     if (draw_) {
       const StatusData s = gather_status(pipe_, info_);
       std::string frame = "\x1b[H";

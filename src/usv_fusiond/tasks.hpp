@@ -2,13 +2,12 @@
 // Three of the five tasks (docs/design.md, the task table); acquisition (PL3) and command
 // response (PL4) have their own headers.
 //   data management (PL2): lines -> Replay (SampleDecoder + FusionEngine) -> states on the output
-//                          grid; forwards the raw lines to the record log
+//                          grid; forwards the raw lines to the record log (record_task.hpp)
 //   output control (PL1):  states -> JSON lines / fused NMEA for the subscribed clients, decimated
-//                          per client; raw lines -> the record log (flushed every second)
+//                          per client
 //   status display (PL0):  sensor rates; the terminal status screen, twice a second
 #include <atomic>
 #include <cstdint>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,26 +50,14 @@ class FusionTask {
 class OutputTask {
  public:
   explicit OutputTask(Pipeline& pipe);
-  ~OutputTask();
-  /// Opens the record log (before the tasks start); false with a reason when it cannot.
-  bool open_record(const std::string& path, const std::string& header, std::string& error);
   void run();
   void stop();
-  std::uint64_t records_written() const { return pipe_.output.records.get(); }
 
  private:
   void drain_states();
-  void drain_records();
-  void flush_record();
-  void close_record();
 
   Pipeline& pipe_;
   std::atomic<bool> stop_{false};
-  int timer_fd_ = -1;
-  std::string record_path_;
-  std::vector<char> file_buffer_;
-  std::ofstream record_;
-  std::unique_ptr<usv_fusion::LogWriter> writer_;
   usv_fusion::output::NavJsonWriter json_;
   usv_fusion::output::NavNmeaComposer nmea_;
   NetItem item_;
@@ -87,6 +74,7 @@ class StatusTask {
 
  private:
   void update_rates(std::int64_t now);
+  void report_record();
 
   Pipeline& pipe_;
   const DaemonInfo& info_;
@@ -97,6 +85,8 @@ class StatusTask {
   std::int64_t t_hist_[kWindow] = {};
   std::uint64_t n_hist_[kNumRoles][kWindow] = {};
   int ticks_ = 0;
+  bool record_failing_ = false;
+  std::int64_t record_failing_since_ = 0;
 };
 
 }  // namespace usv_fusiond

@@ -1,6 +1,7 @@
 // Fault tests of usv_fusiond's input side and process: a device removed and returned mid-run
 // (it reconnects; nothing is lost beyond the gap), a device missing at start, garbage and
-// oversized lines, NMEA over TCP with a reconnect, a log source, a clean shutdown with the
+// oversized lines, NMEA over TCP with a reconnect, a log source, a clean shutdown on every signal
+// that asks a process to end (SIGTERM, SIGINT, SIGHUP, SIGQUIT) with the
 // record flushed and complete, real-time scheduling refused (the EPERM fallback), and the
 // refusal to listen on a non-loopback address without a token.
 #include <gtest/gtest.h>
@@ -227,17 +228,17 @@ TEST(DaemonFaults, LogSourcePlaysEveryLineOfItsSensorFromStart) {
   EXPECT_EQ(d.terminate(), 0);
 }
 
-TEST(DaemonFaults, SigtermAndSigintFlushACompleteRecord) {
+TEST(DaemonFaults, EveryShutdownSignalFlushesACompleteRecord) {
   if (!have_programs()) GTEST_SKIP();
-  for (int sig : {SIGTERM, SIGINT}) {
-    Scratch dir(sig == SIGTERM ? "term" : "int");
+  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT}) {
+    Scratch dir("sig" + std::to_string(sig));
     write_log((dir / "in.log").string(), scenario_records(120.0));
     const std::string src = "log:" + (dir / "in.log").string() + "@40x";
     Daemon d(dir, {"--gps", src, "--compass", src, "--imu", src, "--autostart", "--record", (dir / "rec.log").string()});
     ASSERT_TRUE(d.ready()) << d.process().err();
     ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "imu"), "lines") > 1000; }, 20));
     d.process().signal(sig);  // mid-stream
-    ASSERT_EQ(d.process().wait(20), 0) << d.process().err();
+    ASSERT_EQ(d.process().wait(20), 0) << "signal " << sig << ": " << d.process().err();
     const std::string rec = slurp(dir / "rec.log");
     ASSERT_FALSE(rec.empty());
     EXPECT_EQ(rec.back(), '\n') << "the record ends with a complete line";
@@ -391,4 +392,20 @@ TEST(DaemonFaults, StatusScreenOnlyOnATerminal) {
     EXPECT_NE(out.find("acquisition"), std::string::npos) << "the task table";
     EXPECT_NE(out.find("\x1b[?1049l"), std::string::npos) << "the terminal is restored at exit";
   }
+}
+
+TEST(DaemonFaults, EmulatorExitsOnSigtermWhenNothingReadsItsPorts) {
+  if (!fs::exists(emulator_exe())) GTEST_SKIP();
+  Scratch dir("emustop");
+  // No daemon: the IMU's pty fills, and a sentence is left partly written.
+  Process emu;
+  ASSERT_TRUE(emu.start({emulator_exe().string(), "--pty", "--imu", (dir / "imu").string(), "--rate-scale", "20",
+                         "--duration", "0", "--stats", (dir / "emu.json").string()},
+                        dir / "emu.out", dir / "emu.err"));
+  ASSERT_TRUE(eventually([&] { return fs::exists(dir / "imu"); }, 10)) << emu.err();
+  sleep_s(3.0);  // at 20x the IMU's rate the pty's buffers fill in well under that
+  const double t0 = mono_s();
+  emu.signal(SIGTERM);
+  EXPECT_NE(emu.wait(10.0), -1) << "still running 10 s after SIGTERM";
+  EXPECT_LT(mono_s() - t0, 5.0);
 }
