@@ -77,6 +77,7 @@ FusionNode::FusionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   tf_static_sub_ = nh_.subscribe<tf2_msgs::TFMessage>(
       "/tf_static", 100, [this](const tf2_msgs::TFMessageConstPtr& m) { on_tf(m, true); }, ros::VoidConstPtr(), hints);
 
+  started_ = ros::Time::now();  // zero under sim time before the first clock: set by the diagnostics
   diag_timer_ = nh_.createTimer(ros::Duration(p_.diagnostics_period_s), &FusionNode::on_diagnostics, this);
 
   if (p_.publish_map_tf) {
@@ -288,6 +289,9 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   const auto& cfg = engine_.config();
   const auto& k = engine_.counters();
   const std::string hw = ros::this_node::getName();
+  // As diagnostic_updater names them ("<node>: <task>"), so that two instances do not collide.
+  const std::string prefix = hw.substr(hw.empty() || hw[0] != '/' ? 0 : 1) + ": ";
+  if (started_.isZero()) started_ = now;
 
   // The engine's flags at the current time: its timeouts run on while no sample arrives (past
   // timing.max_horizon_s the state is flagged stale, not predicted).
@@ -300,7 +304,7 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
   }
 
   DiagnosticStatus f;
-  f.name = "usv_fusion: filter";
+  f.name = prefix + "filter";
   f.hardware_id = hw;
   if (!engine_.initialised()) {
     f.level = DiagnosticStatus::WARN;
@@ -365,24 +369,27 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
     if (i == kNmea && !p_.use_nmea_sentence) continue;
     auto& c = counters_[i];
     DiagnosticStatus t;
-    t.name = std::string("usv_fusion: ") + kInputNames[i];
+    t.name = prefix + kInputNames[i];
     t.hardware_id = hw;
     const double rate = static_cast<double>(c.received - c.received_at_last_report) / p_.diagnostics_period_s;
     c.received_at_last_report = c.received;
     const double since = c.received ? (now - c.last_receipt).toSec() : -1.0;
-    if (c.received == 0) {
-      t.level = DiagnosticStatus::OK;
-      t.message = "no messages yet";
-    } else if (since > timeouts[i]) {
+    // Every condition that holds is in the message; the level is the worst of them.
+    t.level = DiagnosticStatus::OK;
+    std::string msg;
+    auto warn = [&](const std::string& m) {
       t.level = DiagnosticStatus::WARN;
-      t.message = "timeout: no message for " + std::to_string(since) + " s";
-    } else if (c.refused_total() > 0) {
-      t.level = DiagnosticStatus::WARN;
-      t.message = "receiving; some messages refused";
-    } else {
-      t.level = DiagnosticStatus::OK;
-      t.message = "receiving";
-    }
+      msg += (msg.empty() ? "" : "; ") + m;
+    };
+    const double waited = (now - started_).toSec();
+    if (c.received == 0 && waited > timeouts[i])
+      warn("no message since the node started " + std::to_string(waited) + " s ago (timeout " +
+           std::to_string(timeouts[i]) + " s)");
+    else if (c.received > 0 && since > timeouts[i])
+      warn("timeout: no message for " + std::to_string(since) + " s");
+    if (c.refused_total() > 0) warn("some messages refused");
+    if (msg.empty()) msg = c.received == 0 ? "waiting for the first message" : "receiving";
+    t.message = msg;
     add(t, "topic", nh_.resolveName(kInputNames[i]));
     add(t, "rate_hz", rate);
     add(t, "seconds_since_last", since);

@@ -34,7 +34,9 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <algorithm>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -90,8 +92,10 @@ double yaw_of(const geometry_msgs::Quaternion& q) {
 struct NodeOutput {
   std::vector<nav_msgs::Odometry> odom;
   std::vector<sensor_msgs::NavSatFix> fix;
-  std::map<std::string, diagnostic_msgs::DiagnosticStatus> diag;  // by status name, the latest
+  std::map<std::string, diagnostic_msgs::DiagnosticStatus> diag;  // by status name less "<node>: ", the latest
   ros::Time diag_stamp;
+  std::vector<double> diag_times;  // sim time of every diagnostics message of the node
+  std::vector<std::string> misnamed;  // statuses of the node (by hardware_id) not named "<node>: ..."
   double last_odom_t = -1e9;
 };
 
@@ -187,13 +191,19 @@ class Replay {
   }
   void on_diag(const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
     std::lock_guard<std::mutex> l(mu_);
-    for (const auto& s : m->status) {
-      for (const char* n : kNodes) {
-        if (s.hardware_id == std::string("/") + n + "/fusion") {
-          auto& o = out_[n];
-          o.diag[s.name] = s;
-          o.diag_stamp = m->header.stamp;
-        }
+    for (const char* n : kNodes) {
+      const std::string prefix = std::string(n) + "/fusion: ";  // diagnostic_updater's "<node>: <task>"
+      bool any = false;
+      for (const auto& s : m->status) {
+        const bool named = s.name.compare(0, prefix.size(), prefix) == 0;
+        if (s.hardware_id == std::string("/") + n + "/fusion" && !named) out_[n].misnamed.push_back(s.name);
+        if (!named) continue;
+        out_[n].diag[s.name.substr(prefix.size())] = s;
+        any = true;
+      }
+      if (any) {
+        out_[n].diag_stamp = m->header.stamp;
+        out_[n].diag_times.push_back(t_of(m->header.stamp));
       }
     }
     cv_.notify_all();
@@ -599,7 +609,7 @@ TEST(Replay, NoFixIsIgnoredAndCounted) {
   const Sent& s = g_replay->sent();
   ASSERT_GT(s.no_fix, 40u);
   const auto& a = g_replay->out("a");
-  const auto& filter = status(a, "usv_fusion: filter");
+  const auto& filter = status(a, "filter");
   EXPECT_EQ(value(filter, "gps_no_fix"), static_cast<double>(s.no_fix));
   // Had one been used as a fix it would have been gated (1 km off): none was, and every good fix
   // but those that confirmed the initialisation was used (deterministic: the seed is fixed).
@@ -647,7 +657,7 @@ TEST(Replay, ImuInAnotherFrameGivesTheSameAnswer) {
   EXPECT_LT(max_dyaw, 1e-8);
   EXPECT_LT(max_dv, 1e-7);
   EXPECT_LT(max_dcov, 1e-6);
-  const auto& imu = status(b, "usv_fusion: imu/data");
+  const auto& imu = status(b, "imu/data");
   EXPECT_EQ(value(imu, "refused"), 0.0);
   EXPECT_EQ(value(imu, "pushed"), static_cast<double>(g_replay->sent().imu));
 }
@@ -659,7 +669,7 @@ TEST(Replay, OriginIsTheFirstConfirmedFixWithoutADatum) {
   const auto confirm = static_cast<std::size_t>(uf::EngineConfig{}.init.confirm_fixes);
   ASSERT_GE(s.good_fixes.size(), confirm);
   const auto& c = g_replay->out("c");
-  const auto& filter = status(c, "usv_fusion: filter");
+  const auto& filter = status(c, "filter");
   EXPECT_NEAR(value(filter, "origin_lat_deg"), s.good_fixes[confirm - 1].first, 1e-9);
   EXPECT_NEAR(value(filter, "origin_lon_deg"), s.good_fixes[confirm - 1].second, 1e-9);
   // Different origins, one position: c's fused NavSatFix is a's.
@@ -716,7 +726,7 @@ TEST(Replay, Rep105UtmAndMapFrames) {
 
 TEST(Replay, RawNmeaSentencesGoThroughTheLibrarysParser) {
   const auto& d = g_replay->out("d");
-  const auto& nmea = status(d, "usv_fusion: nmea_sentence");
+  const auto& nmea = status(d, "nmea_sentence");
   EXPECT_EQ(value(nmea, "received"), static_cast<double>(g_replay->sent().sentences));
   EXPECT_EQ(value(nmea, "sentences_accepted"), static_cast<double>(g_replay->sent().sentences));
   EXPECT_EQ(value(nmea, "sentences_rejected"), 0.0);
@@ -737,7 +747,7 @@ TEST(Replay, EveryMessageIsAccountedFor) {
       {"d", "nmea_sentence", s.sentences}};
   for (const auto& e : expects) {
     SCOPED_TRACE(std::string(e.node) + " " + e.topic);
-    const auto& st = status(g_replay->out(e.node), std::string("usv_fusion: ") + e.topic);
+    const auto& st = status(g_replay->out(e.node), e.topic);
     EXPECT_EQ(value(st, "received"), static_cast<double>(e.n)) << "messages lost before the node";
     EXPECT_EQ(value(st, "refused"), 0.0);
   }
@@ -745,14 +755,63 @@ TEST(Replay, EveryMessageIsAccountedFor) {
     SCOPED_TRACE(n);
     const auto& out = g_replay->out(n);
     double pushed = 0;
-    for (const char* t : {"fix", "vel", "heading", "imu/data"}) pushed += value(status(out, std::string("usv_fusion: ") + t), "pushed");
-    const auto& f = status(out, "usv_fusion: filter");
+    for (const char* t : {"fix", "vel", "heading", "imu/data"}) pushed += value(status(out, t), "pushed");
+    const auto& f = status(out, "filter");
     EXPECT_EQ(value(f, "samples"), pushed) << "the engine accounts for every sample the node pushed";
     EXPECT_EQ(value(f, "out_of_order"), 0.0);
     EXPECT_EQ(value(f, "non_finite"), 0.0);
     EXPECT_EQ(value(f, "filter_faults"), 0.0);
     EXPECT_EQ(value(f, "initialisations"), 1.0);
   }
+}
+
+TEST(Replay, EachInstanceNamesItsDiagnostics) {
+  // Four instances publish on one /diagnostics: every status is "<node>: <task>", as
+  // diagnostic_updater names them, so a and b each have their own "filter" and topics.
+  std::set<std::string> names;
+  for (const char* n : kNodes) {
+    SCOPED_TRACE(n);
+    const auto& o = g_replay->out(n);
+    EXPECT_TRUE(o.misnamed.empty()) << "e.g. '" << (o.misnamed.empty() ? "" : o.misnamed.front()) << "'";
+    EXPECT_EQ(o.diag.count("filter"), 1u);
+    for (const auto& kv : o.diag) names.insert(std::string(n) + "/fusion: " + kv.first);
+  }
+  std::size_t total = 0;
+  for (const char* n : kNodes) total += g_replay->out(n).diag.size();
+  const auto& a = g_replay->out("a");
+  const auto& b = g_replay->out("b");
+  ASSERT_TRUE(a.diag.count("filter") && b.diag.count("filter"));
+  EXPECT_EQ(a.diag.at("filter").name, "a/fusion: filter");
+  EXPECT_EQ(b.diag.at("filter").name, "b/fusion: filter");
+  EXPECT_EQ(names.size(), total);
+}
+
+double median_interval(const std::vector<double>& t) {
+  std::vector<double> d;
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  if (d.empty()) return std::nan("");
+  std::sort(d.begin(), d.end());
+  return d[d.size() / 2];
+}
+
+TEST(Replay, DiagnosticPeriodParameter) {
+  // c has ~diagnostic_period 0.5, a the default 1 s (sim time).
+  const double a = median_interval(g_replay->out("a").diag_times), c = median_interval(g_replay->out("c").diag_times);
+  std::printf("  diagnostics every %.3f s (a), %.3f s (c)\n", a, c);
+  EXPECT_NEAR(a, 1.0, 0.02);
+  EXPECT_NEAR(c, 0.5, 0.02);
+}
+
+TEST(Replay, TopicThatNeverArrivesIsWarnAfterItsTimeout) {
+  // d reads the sentences only: its vel topic never has a message.
+  const auto& vel = status(g_replay->out("d"), "vel");
+  EXPECT_EQ(vel.level, diagnostic_msgs::DiagnosticStatus::WARN) << vel.message;
+  EXPECT_NE(vel.message.find("no message since the node started"), std::string::npos) << vel.message;
+  EXPECT_EQ(value(vel, "received"), 0.0);
+  // a's IMU did arrive (it has timed out since the replay ended: that is another message).
+  const auto& imu = status(g_replay->out("a"), "imu/data");
+  EXPECT_GT(value(imu, "received"), 0.0);
+  EXPECT_EQ(imu.message.find("since the node started"), std::string::npos) << imu.message;
 }
 
 int main(int argc, char** argv) {

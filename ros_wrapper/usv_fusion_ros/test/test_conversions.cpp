@@ -396,6 +396,18 @@ TEST(Params, DatumLatitudeLongitudeSetTheOrigin) {
   EXPECT_EQ(n.heading, HeadingConvention::compass);
 }
 
+TEST(Params, DiagnosticPeriodIsDiagnosticUpdatersName) {
+  uf::EngineConfig e;
+  NodeParams n;
+  load_params(section({{"diagnostic_period", 0.25}}), e, n);
+  EXPECT_DOUBLE_EQ(n.diagnostics_period_s, 0.25);
+  load_params(section({{"diagnostics_period", 2.0}}), e, n);  // the node's first name for it
+  EXPECT_DOUBLE_EQ(n.diagnostics_period_s, 2.0);
+  EXPECT_NE(load_error(section({{"diagnostic_period", 0.0}})).find("~diagnostic_period"), std::string::npos);
+  EXPECT_NE(load_error(section({{"diagnostic_period", 1.0}, {"diagnostics_period", 1.0}})).find("~diagnostic_period"),
+            std::string::npos);
+}
+
 TEST(Engine, NoFixNavSatFixIsCountedAndNeverUsed) {
   uf::FusionEngine e;
   uf::GpsFix f;

@@ -189,7 +189,11 @@ int main(int argc, char** argv) {
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   auto diag_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 100, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
     std::lock_guard<std::mutex> l(mu);
-    for (const auto& s : m->status) diag[s.name] = s;
+    // "<node>: filter", as diagnostic_updater names them: keyed by the part after the node's name.
+    for (const auto& s : m->status) {
+      const auto colon = s.name.find(": ");
+      diag[colon == std::string::npos ? s.name : s.name.substr(colon + 2)] = s;
+    }
   });
 
   ros::AsyncSpinner spinner(1);
@@ -334,15 +338,15 @@ int main(int argc, char** argv) {
   bool lost = false;
   long long pushed = 0;
   for (int k = 0; k < 4; ++k) {
-    const std::string st = std::string("usv_fusion: ") + topics[k];
+    const std::string st = std::string(topics[k]);
     const long long rx = value(st, "received"), px = value(st, "pushed"), rf = value(st, "refused");
     pushed += px;
     std::printf("node %-9s received %lld of %lu, pushed %lld, refused %lld\n", topics[k], rx,
                 static_cast<unsigned long>(sent[k]), px, rf);
     lost = lost || rx != static_cast<long long>(sent[k]) || rf != 0;
   }
-  const long long samples = value("usv_fusion: filter", "samples");
-  const long long late = value("usv_fusion: filter", "out_of_order") + value("usv_fusion: filter", "time_suspect");
+  const long long samples = value("filter", "samples");
+  const long long late = value("filter", "out_of_order") + value("filter", "time_suspect");
   std::printf("engine: %lld samples accounted for (pushed %lld), dropped for their time (out_of_order + time_suspect) %lld\n",
               samples, pushed, late);
   lost = lost || samples != pushed || late != 0;

@@ -115,6 +115,7 @@ class FusionNode {
 
   std::array<TopicCounters, kNumInputs> counters_{};
   std::uint64_t published_ = 0;
+  ros::Time started_;  // when the node began to wait for its topics (sim time: the first clock)
   std::uint64_t dropped_at_last_report_ = 0;  // out_of_order + time_suspect at the last diagnostics
 
   // Output grid: publish when the engine's time reaches grid point next_tick_.

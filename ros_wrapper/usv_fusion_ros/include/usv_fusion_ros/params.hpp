@@ -37,7 +37,7 @@ struct NodeParams {
   bool publish_map_tf = false;          // ~publish_map_tf: map -> odom, identity (the pose is already geo-referenced)
   bool publish_utm_tf = false;          // ~publish_utm_tf: utm -> map at the ENU origin (REP-105)
   double frequency = 50.0;              // ~frequency [Hz]: odometry, tf and fix/filtered
-  double diagnostics_period_s = 1.0;    // ~diagnostics_period [s]
+  double diagnostics_period_s = 1.0;    // ~diagnostic_period [s] (diagnostic_updater's name)
   HeadingConvention heading = HeadingConvention::enu;  // ~heading_convention: "enu" or "compass"
   bool use_nmea_sentence = false;       // ~use_nmea_sentence: subscribe to nmea_sentence (std_msgs/String)
   bool nmea_lenient_checksum = false;   // ~nmea_lenient_checksum: accept sentences without '*hh'
@@ -47,7 +47,7 @@ struct NodeParams {
 inline const std::set<std::string>& node_param_names() {
   static const std::set<std::string> k = {
       "odom_frame", "base_frame", "map_frame", "utm_frame", "publish_tf", "publish_map_tf", "publish_utm_tf",
-      "frequency", "diagnostics_period", "heading_convention", "use_nmea_sentence", "nmea_lenient_checksum",
+      "frequency", "diagnostic_period", "diagnostics_period", "heading_convention", "use_nmea_sentence", "nmea_lenient_checksum",
       "datum_latitude", "datum_longitude"};
   return k;
 }
@@ -169,9 +169,13 @@ inline void load_params(XmlRpc::XmlRpcValue all, usv_fusion::EngineConfig& engin
   get("frequency", node.frequency);
   if (!(std::isfinite(node.frequency) && node.frequency > 0.0 && node.frequency <= 1000.0))
     throw ConfigError("~frequency must be in (0, 1000] Hz");
+  // diagnostic_updater's ~diagnostic_period; ~diagnostics_period is the name this node used first.
+  if (has("diagnostic_period") && has("diagnostics_period"))
+    throw ConfigError("set ~diagnostic_period only (~diagnostics_period is its old name)");
   get("diagnostics_period", node.diagnostics_period_s);
+  get("diagnostic_period", node.diagnostics_period_s);
   if (!(std::isfinite(node.diagnostics_period_s) && node.diagnostics_period_s > 0.0))
-    throw ConfigError("~diagnostics_period must be positive");
+    throw ConfigError("~diagnostic_period must be positive");
   std::string conv = "enu";
   get("heading_convention", conv);
   if (conv == "enu") node.heading = HeadingConvention::enu;
