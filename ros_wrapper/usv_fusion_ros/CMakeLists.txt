@@ -68,6 +68,7 @@ if(CATKIN_ENABLE_TESTING)
   # Translation tests, no ROS master needed.
   add_executable(test_conversions test/test_conversions.cpp)
   target_link_libraries(test_conversions PRIVATE usv_fusion_ros_node GTest::gtest GTest::gtest_main usv_fusion_ros_warnings)
+  target_compile_definitions(test_conversions PRIVATE USV_FUSION_ROS_LAUNCH_FILE="${CMAKE_CURRENT_SOURCE_DIR}/launch/usv_fusion.launch")
   add_test(NAME test_conversions COMMAND test_conversions
            --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/gtest-test_conversions.xml)
 

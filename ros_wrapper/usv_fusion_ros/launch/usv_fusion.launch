@@ -24,8 +24,10 @@
   <arg name="nmea_sentence" default="nmea_sentence"/>
   <!-- e.g. "chrt -f 50" for real-time scheduling (README, "Real time and CPU") -->
   <arg name="launch_prefix" default=""/>
+  <!-- true: a parameter error (the node exits) ends the whole roslaunch; by default only the node stops -->
+  <arg name="required" default="false"/>
 
-  <node pkg="usv_fusion_ros" type="usv_fusion_node" name="usv_fusion_node" output="screen" required="true"
+  <node pkg="usv_fusion_ros" type="usv_fusion_node" name="usv_fusion_node" output="screen" required="$(arg required)"
         launch-prefix="$(arg launch_prefix)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="odom_frame" value="$(arg odom_frame)"/>

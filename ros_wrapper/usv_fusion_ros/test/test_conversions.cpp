@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <type_traits>
 
@@ -406,6 +408,63 @@ TEST(Params, DiagnosticPeriodIsDiagnosticUpdatersName) {
   EXPECT_NE(load_error(section({{"diagnostic_period", 0.0}})).find("~diagnostic_period"), std::string::npos);
   EXPECT_NE(load_error(section({{"diagnostic_period", 1.0}, {"diagnostics_period", 1.0}})).find("~diagnostic_period"),
             std::string::npos);
+}
+
+TEST(Params, RobotLocalizationKeysSayWhatToUseInstead) {
+  auto err = [](const char* key, XmlRpc::XmlRpcValue v) { return load_error(section({{key, v}})); };
+  const std::string two_d = err("two_d_mode", true);
+  EXPECT_NE(two_d.find("~two_d_mode"), std::string::npos) << two_d;
+  EXPECT_NE(two_d.find("planar"), std::string::npos) << two_d;
+  const std::string base = err("base_link_frame", std::string("base_link"));
+  EXPECT_NE(base.find("~base_link_frame"), std::string::npos) << base;
+  EXPECT_NE(base.find("~base_frame"), std::string::npos) << base;
+  EXPECT_NE(err("world_frame", std::string("odom")).find("~odom_frame"), std::string::npos);
+  EXPECT_NE(err("broadcast_utm_transform", true).find("~publish_utm_tf"), std::string::npos);
+  EXPECT_NE(err("magnetic_declination_radians", 0.1).find("~compass/magnetic_variation_deg"), std::string::npos);
+  EXPECT_NE(err("imu0", std::string("imu/data")).find("remap"), std::string::npos);
+  // Not robot_localization's: named, with no hint.
+  const std::string other = err("two_d_mod", true);
+  EXPECT_NE(other.find("~two_d_mod'"), std::string::npos) << other;
+  EXPECT_EQ(other.find("robot_localization"), std::string::npos) << other;
+}
+
+TEST(Params, DatumAsRobotLocalizationsList) {
+  uf::EngineConfig e;
+  NodeParams n;
+  XmlRpc::XmlRpcValue d;
+  d[0] = 50.77;
+  d[1] = -1.29;
+  d[2] = 0.0;  // robot_localization's yaw: not used
+  load_params(section({{"datum", d}}), e, n);
+  EXPECT_TRUE(e.datum.use_configured);
+  EXPECT_DOUBLE_EQ(e.datum.lat_deg, 50.77);
+  EXPECT_DOUBLE_EQ(e.datum.lon_deg, -1.29);
+  XmlRpc::XmlRpcValue two;
+  two[0] = 50;  // integers are numbers
+  two[1] = std::string("-1.5");
+  load_params(section({{"datum", two}}), e, n);
+  EXPECT_DOUBLE_EQ(e.datum.lat_deg, 50.0);
+  EXPECT_DOUBLE_EQ(e.datum.lon_deg, -1.5);
+  XmlRpc::XmlRpcValue one;
+  one[0] = 50.0;
+  EXPECT_NE(load_error(section({{"datum", one}})).find("[lat, lon, yaw]"), std::string::npos);
+  XmlRpc::XmlRpcValue bad = d;
+  bad[1] = std::string("west");
+  EXPECT_NE(load_error(section({{"datum", bad}})).find("~datum"), std::string::npos);
+  EXPECT_NE(load_error(section({{"datum", d}, {"datum_latitude", 1.0}, {"datum_longitude", 1.0}})).find("not both"),
+            std::string::npos);
+  XmlRpc::XmlRpcValue far = d;
+  far[0] = 91.0;
+  EXPECT_NE(load_error(section({{"datum", far}})), "") << "the library's range check applies";
+}
+
+TEST(Launch, AParameterErrorDoesNotEndTheWholeLaunchUnlessAsked) {
+  std::ifstream f(USV_FUSION_ROS_LAUNCH_FILE);
+  ASSERT_TRUE(f) << USV_FUSION_ROS_LAUNCH_FILE;
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("required=\"true\""), std::string::npos);
+  EXPECT_NE(text.find("required=\"$(arg required)\""), std::string::npos);
+  EXPECT_NE(text.find("<arg name=\"required\" default=\"false\"/>"), std::string::npos);
 }
 
 TEST(Engine, NoFixNavSatFixIsCountedAndNeverUsed) {

@@ -11,6 +11,7 @@
 #include <ros/param.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -107,6 +108,67 @@ inline bool schema_has(const std::string& section, const std::string& key) {
   return known;
 }
 
+/// A robot_localization key (ekf_localization_node, navsat_transform_node) pasted into this
+/// node's parameters: what to use instead; empty when `key` is not one of them.
+inline std::string robot_localization_hint(const std::string& key) {
+  static const std::pair<const char*, const char*> k[] = {
+      {"two_d_mode", "the filter is always planar: remove it"},
+      {"base_link_frame", "use ~base_frame"},
+      {"world_frame", "use ~odom_frame (the pose is published in it; ~publish_map_tf adds map -> odom)"},
+      {"sensor_timeout", "use ~gps/timeout_s, ~compass/timeout_s and ~imu/timeout_s"},
+      {"print_diagnostics", "diagnostics are always published: use ~diagnostic_period for their period"},
+      {"transform_time_offset", "no equivalent: remove it"},
+      {"transform_timeout", "no equivalent: remove it"},
+      {"publish_acceleration", "no equivalent: remove it"},
+      {"debug", "no equivalent: remove it"},
+      {"debug_out_file", "no equivalent: remove it"},
+      {"process_noise_covariance", "the noise model is the library's: ~imu/..., ~gps/..., ~compass/..."},
+      {"initial_estimate_covariance", "the noise model is the library's: ~imu/..., ~gps/..., ~compass/..."},
+      {"magnetic_declination_radians", "use ~compass/magnetic_variation_deg (degrees)"},
+      {"yaw_offset", "use ~heading_convention ('enu' or 'compass')"},
+      {"zero_altitude", "the filter is planar: remove it"},
+      {"broadcast_utm_transform", "use ~publish_utm_tf"},
+      {"broadcast_cartesian_transform", "use ~publish_utm_tf"},
+      {"broadcast_utm_transform_as_parent_frame", "use ~publish_utm_tf (utm is the parent, as REP-105)"},
+      {"publish_filtered_gps", "fix/filtered is always published: remove it"},
+      {"use_odometry_yaw", "remap the heading topic to your heading source"},
+      {"wait_for_datum", "use ~datum_latitude and ~datum_longitude, or datum: [lat, lon, yaw]"},
+      {"delay", "no equivalent: remove it"},
+  };
+  for (const auto& [name, hint] : k)
+    if (key == name) return hint;
+  // imu0, odom0, pose0, twist0 and their _config, _queue_size, ... keys
+  for (const char* input : {"imu", "odom", "pose", "twist"}) {
+    const std::size_t n = std::char_traits<char>::length(input);
+    if (key.size() > n && key.compare(0, n, input) == 0 && std::isdigit(static_cast<unsigned char>(key[n])))
+      return "remap this node's topics (fix, vel, heading, imu/data) to your drivers' instead";
+  }
+  return "";
+}
+
+inline ConfigError unknown_parameter(const std::string& key, const std::string& why = "") {
+  const std::string hint = robot_localization_hint(key);
+  if (!hint.empty()) return ConfigError("unknown parameter '~" + key + "': robot_localization's, not this node's; " + hint);
+  return ConfigError("unknown parameter '~" + key + "'" + why);
+}
+
+/// robot_localization's datum: [lat, lon, yaw]. The yaw is the robot's heading at the datum,
+/// which this node measures itself (its frames' x axis is East): it must be a number, unused.
+inline void read_datum_list(XmlRpc::XmlRpcValue& v, double& lat, double& lon) {
+  const char* form = "~datum must be a section (use_configured, lat_deg, lon_deg, alt_m) or a list [lat, lon] or [lat, lon, yaw]";
+  if (v.size() != 2 && v.size() != 3) throw ConfigError(form);
+  double d[3] = {0, 0, 0};
+  for (int i = 0; i < v.size(); ++i) {
+    if (!number_in_string(v[i], d[i])) {
+      if (!is_number(v[i])) throw ConfigError(form);
+      d[i] = number(v[i]);
+    }
+    if (!std::isfinite(d[i])) throw ConfigError(form);
+  }
+  lat = d[0];
+  lon = d[1];
+}
+
 }  // namespace detail
 
 /// The node's private namespace (as the parameter server holds it) -> the library's configuration
@@ -118,21 +180,23 @@ inline void load_params(XmlRpc::XmlRpcValue all, usv_fusion::EngineConfig& engin
   // Names first: a typo is an error, not a silent default.
   if (all.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
     for (auto& kv : all) {
+      if (kv.first == "datum" && kv.second.getType() == XmlRpc::XmlRpcValue::TypeArray) continue;  // below
       if (kv.second.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
         if (!detail::schema_has(kv.first, ""))
-          throw ConfigError("unknown parameter '~" + kv.first + "' (not a section of the library's configuration)");
+          throw detail::unknown_parameter(kv.first, " (not a section of the library's configuration)");
         for (auto& k : kv.second)
           if (!detail::schema_has(kv.first, k.first)) throw ConfigError("unknown parameter '~" + kv.first + "/" + k.first + "'");
       } else if (!node_param_names().count(kv.first)) {
-        throw ConfigError("unknown parameter '~" + kv.first + "'");
+        throw detail::unknown_parameter(kv.first);
       }
     }
   }
   auto has = [&](const std::string& k) { return all.getType() == XmlRpc::XmlRpcValue::TypeStruct && all.hasMember(k); };
 
+  const bool datum_list = has("datum") && all["datum"].getType() == XmlRpc::XmlRpcValue::TypeArray;
   // The library's keys, through its schema.
   usv_fusion::visit_config(engine, [&](const usv_fusion::KeyInfo& k, auto& value) {
-    if (!has(k.section) || !all[k.section].hasMember(k.key)) return;
+    if (!has(k.section) || all[k.section].getType() != XmlRpc::XmlRpcValue::TypeStruct || !all[k.section].hasMember(k.key)) return;
     detail::read(all[k.section][k.key], std::string(k.section) + "/" + k.key, value);
   });
   // ~datum_latitude/~datum_longitude, when set, override the datum section (its alt_m stays): the
@@ -143,6 +207,11 @@ inline void load_params(XmlRpc::XmlRpcValue all, usv_fusion::EngineConfig& engin
     engine.datum.use_configured = true;
     detail::read(all["datum_latitude"], "datum_latitude", engine.datum.lat_deg);
     detail::read(all["datum_longitude"], "datum_longitude", engine.datum.lon_deg);
+  }
+  if (datum_list) {
+    if (has("datum_latitude")) throw ConfigError("set ~datum as a list or ~datum_latitude/~datum_longitude, not both");
+    engine.datum.use_configured = true;
+    detail::read_datum_list(all["datum"], engine.datum.lat_deg, engine.datum.lon_deg);
   }
   if (const std::string err = usv_fusion::validate(engine); !err.empty())
     throw ConfigError("parameter " + err + " (as ~section/key)");
