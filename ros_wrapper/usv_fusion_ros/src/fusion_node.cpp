@@ -151,11 +151,21 @@ void FusionNode::on_imu(const sensor_msgs::ImuConstPtr& m) {
   c.last_receipt = ros::Time::now();
   if (m->header.stamp.isZero()) return refuse(kImu, Refusal::no_stamp);
   Eigen::Quaterniond mount;
-  if (!this->mount(m->header.frame_id, c.last_receipt, mount))
+  if (!this->mount(m->header.frame_id, c.last_receipt, mount)) {
+    c.missing_transform = p_.frames.base + " <- " + m->header.frame_id;
     return refuse(kImu, Refusal::no_transform, mounts_.error().c_str());
+  }
+  c.missing_transform.clear();
   usv_fusion::ImuSample s;
-  if (const Refusal r = to_imu(*m, time_base_.to_engine(m->header.stamp), mount, s); r != Refusal::none)
+  bool orientation_invalid = false;
+  if (const Refusal r = to_imu(*m, time_base_.to_engine(m->header.stamp), mount, s, &orientation_invalid);
+      r != Refusal::none)
     return refuse(kImu, r);
+  if (orientation_invalid) {
+    ++c.orientation_invalid;
+    ROS_WARN_THROTTLE(10.0, "usv_fusion_node: imu/data orientation is not a unit quaternion while its covariance "
+                      "says it is given; using the rates and acceleration without it");
+  }
   // The body yaw rate for the odometry's twist, with the variance the driver gave (0: unknown).
   const Eigen::Matrix3d r = mount.toRotationMatrix();
   const double var_zz = (r * Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
@@ -387,7 +397,12 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
            std::to_string(timeouts[i]) + " s)");
     else if (c.received > 0 && since > timeouts[i])
       warn("timeout: no message for " + std::to_string(since) + " s");
+    if (!c.missing_transform.empty())
+      warn("no transform " + c.missing_transform + " in tf: its messages are refused (publish the sensor's mounting, "
+           "e.g. a static_transform_publisher)");
     if (c.refused_total() > 0) warn("some messages refused");
+    if (c.orientation_invalid > 0)
+      warn(std::to_string(c.orientation_invalid) + " orientations not a unit quaternion (rates and acceleration used)");
     if (msg.empty()) msg = c.received == 0 ? "waiting for the first message" : "receiving";
     t.message = msg;
     add(t, "topic", nh_.resolveName(kInputNames[i]));
@@ -397,6 +412,10 @@ void FusionNode::fill_diagnostics(diagnostic_msgs::DiagnosticArray& out, const r
     add(t, "pushed", c.pushed);
     add(t, "refused", c.refused_total());
     if (i == kHeading) add(t, "frame_assumed_aligned", c.assumed_aligned);
+    if (i == kImu) {
+      add(t, "orientation_invalid", c.orientation_invalid);
+      add(t, "missing_transform", c.missing_transform);
+    }
     for (std::size_t r = 1; r < kNumRefusals; ++r)
       add(t, std::string("refused_") + refusal_name(static_cast<Refusal>(r)), c.refused[r]);
     if (i == kNmea) {

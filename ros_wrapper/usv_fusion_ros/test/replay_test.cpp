@@ -8,7 +8,11 @@
 //   b: as a, but the IMU in a rotated, upside-down imu_link (static tf), nmea_navsat_driver's
 //      compass heading, datum by the ~datum section          -> the same answer as a
 //   c: as a, but no datum, default 50 Hz                  -> origin at the first confirmed fix, rate
-//   d: the raw sentences only (~use_nmea_sentence)         -> accuracy through the library's parser
+//   d: the raw sentences only (~use_nmea_sentence)         -> accuracy through the library's parser;
+//      a few IMU messages in a frame without tf on its (otherwise unused) IMU topic
+//                                                         -> refused, the transform named in diagnostics
+//   e: as c, but every IMU message has a zero quaternion, and a 30 s GPS outage
+//                                                         -> rates used; fix/filtered NO_FIX in the outage
 // Pacing (lockstep): every message has its own stamp; after each one the test waits until a and b
 // have published the odometry that includes it, and c every 20 ms of sim time (d, whose stamps
 // are its receive clock, within one 50 Hz step of the clock: kDLagS). So a loaded
@@ -60,7 +64,12 @@ constexpr double kLockstepTimeoutS = 20.0;
 constexpr double kDLagS = 0.021;      // d (receive-clock stamps) is kept this close to the clock
 constexpr double kHeadingDelayS = 0.003;  // heading stamps trail the measurement (own stamps, no ties)
 constexpr double kVelDelayS = 0.001;      // the velocity (RMC) arrives after the fix (GGA)
-const char* const kNodes[] = {"a", "b", "c", "d"};
+const char* const kNodes[] = {"a", "b", "c", "d", "e"};
+// e's GPS outage: no fix message in [kOutageStartS, kOutageEndS) of scenario time.
+constexpr double kOutageStartS = 100.0;
+constexpr double kOutageEndS = 130.0;
+constexpr int kGhostImu = 5;  // IMU messages sent to d in a frame without tf
+bool in_outage(double t) { return t >= kOutageStartS && t < kOutageEndS; }
 
 ros::Time stamp_of(double t) { return ros::Time(kT0 + t); }
 double t_of(const ros::Time& s) { return s.toSec() - kT0; }
@@ -132,6 +141,9 @@ class Replay {
     heading_pub_ = nh.advertise<geometry_msgs::QuaternionStamped>("/sim/heading", 100);
     heading_compass_pub_ = nh.advertise<geometry_msgs::QuaternionStamped>("/sim/heading_compass", 100);
     nmea_pub_ = nh.advertise<std_msgs::String>("/sim/nmea", 1000);
+    imu_zero_q_pub_ = nh.advertise<sensor_msgs::Imu>("/sim/imu_zero_q", 1000);
+    fix_outage_pub_ = nh.advertise<sensor_msgs::NavSatFix>("/sim/fix_outage", 100);
+    ghost_imu_pub_ = nh.advertise<sensor_msgs::Imu>("/d/unused/imu", 100);
     const auto hints = ros::TransportHints().tcpNoDelay();
     for (const char* n : kNodes) {
       const std::string k = n;
@@ -228,8 +240,9 @@ class Replay {
       std::uint32_t n;
     };
     // subscribers per topic: a, c (imu); b (imu_rotated); a, b, c (fix, vel); a, c (heading) ...
-    const Need needs[] = {{&imu_pub_, 2}, {&imu_rot_pub_, 1}, {&fix_pub_, 3}, {&vel_pub_, 3},
-                          {&heading_pub_, 2}, {&heading_compass_pub_, 1}, {&nmea_pub_, 1}};
+    const Need needs[] = {{&imu_pub_, 2}, {&imu_rot_pub_, 1}, {&fix_pub_, 3}, {&vel_pub_, 4},
+                          {&heading_pub_, 3}, {&heading_compass_pub_, 1}, {&nmea_pub_, 1},
+                          {&imu_zero_q_pub_, 1}, {&fix_outage_pub_, 1}, {&ghost_imu_pub_, 1}};
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     for (;;) {
       bool ok = true;
@@ -273,6 +286,12 @@ class Replay {
     for (const auto& sample : r.samples) {
       if (const auto* i = std::get_if<uf::ImuSample>(&sample)) {
         imu_pub_.publish(imu_msg(*i, r.t, "base_link", Eigen::Quaterniond::Identity()));
+        {
+          // What some drivers send without an orientation filter: zeros, the covariance not -1.
+          auto z = imu_msg(*i, r.t, "base_link", Eigen::Quaterniond::Identity());
+          z.orientation.w = z.orientation.x = z.orientation.y = z.orientation.z = 0.0;
+          imu_zero_q_pub_.publish(z);
+        }
         imu_rot_pub_.publish(imu_msg(*i, r.t, "imu_link", q_base_imu().conjugate()));
         ++sent_.imu;
         lockstep({"a", "b"}, r.t);
@@ -290,6 +309,7 @@ class Replay {
         m.position_covariance = {sd * sd, 0, 0, 0, sd * sd, 0, 0, 0, 16.0};
         m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_APPROXIMATED;
         fix_pub_.publish(m);
+        if (!in_outage(r.t)) fix_outage_pub_.publish(m);
         ++sent_.fix;
         if (f->has_position()) {
           ++sent_.good_fix;
@@ -335,6 +355,7 @@ class Replay {
     m.longitude = lon;
     m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
     fix_pub_.publish(m);
+    if (!in_outage(t)) fix_outage_pub_.publish(m);
     ++sent_.fix;
     ++sent_.no_fix;
     lockstep({"a", "b"}, t);
@@ -383,6 +404,13 @@ class Replay {
   void replay() {
     const auto records = usv_fusion_ros::test::replay_records(sim_);
     const auto wall0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kGhostImu; ++i) {  // d has no tf for ghost_imu
+      uf::ImuSample g;
+      g.orientation = Eigen::Quaterniond::Identity();
+      auto m = imu_msg(g, 0.001 * i, "ghost_imu", Eigen::Quaterniond::Identity());
+      m.orientation_covariance[0] = -1.0;
+      ghost_imu_pub_.publish(m);
+    }
     publish_no_fix(0.0, 0.0, 0.0);  // before any fix: must not become the origin
     double clock_t = -1.0;
     int next_no_fix_epoch = 2;
@@ -432,7 +460,7 @@ class Replay {
   uf::sim::Simulator sim_;
   double datum_lat_ = 0, datum_lon_ = 0;
   ros::Publisher clock_pub_, imu_pub_, imu_rot_pub_, fix_pub_, vel_pub_, heading_pub_,
-      heading_compass_pub_, nmea_pub_;
+      heading_compass_pub_, nmea_pub_, imu_zero_q_pub_, fix_outage_pub_, ghost_imu_pub_;
   std::vector<ros::Subscriber> subs_;
   rosgraph_msgs::Clock last_clock_;
   std::mutex mu_;
@@ -812,6 +840,51 @@ TEST(Replay, TopicThatNeverArrivesIsWarnAfterItsTimeout) {
   const auto& imu = status(g_replay->out("a"), "imu/data");
   EXPECT_GT(value(imu, "received"), 0.0);
   EXPECT_EQ(imu.message.find("since the node started"), std::string::npos) << imu.message;
+}
+
+TEST(Replay, ImuWithAZeroQuaternionStillGivesItsRatesAndAcceleration) {
+  const auto& e = g_replay->out("e");
+  const auto& imu = status(e, "imu/data");
+  const double n = static_cast<double>(g_replay->sent().imu);
+  EXPECT_EQ(value(imu, "received"), n);
+  EXPECT_EQ(value(imu, "pushed"), n) << "no message refused whole";
+  EXPECT_EQ(value(imu, "refused"), 0.0);
+  EXPECT_EQ(value(imu, "orientation_invalid"), n);
+  EXPECT_NE(imu.message.find("orientations not a unit quaternion"), std::string::npos) << imu.message;
+  // The rates drive the filter: e's heading agrees with a's outside the outage.
+  const auto& a = g_replay->out("a");
+  std::map<std::uint64_t, const nav_msgs::Odometry*> by_stamp;
+  for (const auto& m : a.odom) by_stamp[m.header.stamp.toNSec()] = &m;
+  double max_dyaw = 0;
+  std::size_t matched = 0;
+  for (const auto& m : e.odom) {
+    const double t = t_of(m.header.stamp);
+    if (t < t_of(e.odom.front().header.stamp) + kSettleS || (t > kOutageStartS && t < kOutageEndS + 20.0)) continue;
+    const auto it = by_stamp.find(m.header.stamp.toNSec());
+    if (it == by_stamp.end()) continue;
+    ++matched;
+    max_dyaw = std::max(max_dyaw, std::abs(uf::wrap_pi(yaw_of(m.pose.pose.orientation) - yaw_of(it->second->pose.pose.orientation))));
+  }
+  std::printf("  e vs a (zero quaternions) over %zu outputs: max |dyaw| %.3f deg\n", matched, uf::rad2deg(max_dyaw));
+  EXPECT_GT(matched, 1000u);
+  EXPECT_LT(uf::rad2deg(max_dyaw), 2.0);
+}
+
+TEST(Replay, ImuFrameWithoutTfIsNamedInDiagnostics) {
+  const auto& imu = status(g_replay->out("d"), "imu/data");
+  EXPECT_EQ(imu.level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_NE(imu.message.find("no transform base_link <- ghost_imu"), std::string::npos) << imu.message;
+  EXPECT_EQ(value(imu, "refused_no_transform"), static_cast<double>(kGhostImu));
+  bool named = false;
+  for (const auto& kv : imu.values) named = named || (kv.key == "missing_transform" && kv.value == "base_link <- ghost_imu");
+  EXPECT_TRUE(named);
+}
+
+TEST(Replay, DatumAsRobotLocalizationsList) {
+  // e's datum is robot_localization's form, datum: [lat, lon, yaw].
+  const auto& filter = status(g_replay->out("e"), "filter");
+  EXPECT_NEAR(value(filter, "origin_lat_deg"), g_replay->datum_lat(), 1e-9);
+  EXPECT_NEAR(value(filter, "origin_lon_deg"), g_replay->datum_lon(), 1e-9);
 }
 
 int main(int argc, char** argv) {

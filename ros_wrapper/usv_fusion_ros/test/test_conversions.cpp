@@ -178,9 +178,22 @@ TEST(Imu, RotatedIntoTheBaseFrame) {
   m.orientation_covariance[0] = -1.0;  // no orientation
   ASSERT_EQ(to_imu(m, 3.0, q_base_imu, s), Refusal::none);
   EXPECT_FALSE(s.orientation.has_value());
+  bool orientation_invalid = true;
+  ASSERT_EQ(to_imu(m, 3.0, q_base_imu, s, &orientation_invalid), Refusal::none);
+  EXPECT_FALSE(orientation_invalid);
   m.orientation_covariance[0] = 0.0;
   m.orientation.w = 0.0, m.orientation.x = 0.0, m.orientation.y = 0.0, m.orientation.z = 0.0;
-  EXPECT_EQ(to_imu(m, 3.0, q_base_imu, s), Refusal::bad_orientation);
+  // A zero quaternion whose covariance says it is given (drivers do send it): the rates and the
+  // acceleration still count, the orientation is left out and flagged.
+  ASSERT_EQ(to_imu(m, 3.0, q_base_imu, s, &orientation_invalid), Refusal::none);
+  EXPECT_TRUE(orientation_invalid);
+  EXPECT_FALSE(s.orientation.has_value());
+  EXPECT_LT((s.accel_mps2 - a_base).norm(), 1e-12);
+  EXPECT_LT((s.gyro_rps - w_base).norm(), 1e-12);
+  m.orientation.w = std::nan("");
+  ASSERT_EQ(to_imu(m, 3.0, q_base_imu, s, &orientation_invalid), Refusal::none);
+  EXPECT_TRUE(orientation_invalid);
+  EXPECT_FALSE(s.orientation.has_value());
   m.orientation_covariance[0] = -1.0;
   m.angular_velocity_covariance[0] = -1.0;  // no rates: nothing the model can use
   EXPECT_EQ(to_imu(m, 3.0, q_base_imu, s), Refusal::missing_field);

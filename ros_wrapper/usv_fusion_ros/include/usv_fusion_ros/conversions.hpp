@@ -145,9 +145,12 @@ inline Refusal to_heading(const geometry_msgs::QuaternionStamped& m, double t, H
 /// sensor_msgs/Imu (REP-103/145: FLU-type body frame, specific force with gravity, orientation in
 /// ENU) -> ImuSample in the base frame. q_base_imu rotates vectors of the message's frame into
 /// the base frame. The orientation is passed on when given (covariance[0] != -1); the library
-/// levels the specific force with its roll and pitch.
+/// levels the specific force with its roll and pitch. Drivers send a zero (or otherwise not unit)
+/// quaternion while their covariance says it is given: the rates and acceleration still count,
+/// the orientation is left out and *orientation_invalid set, for the node to count.
 inline Refusal to_imu(const sensor_msgs::Imu& m, double t, const Eigen::Quaterniond& q_base_imu,
-                      usv_fusion::ImuSample& out) {
+                      usv_fusion::ImuSample& out, bool* orientation_invalid = nullptr) {
+  if (orientation_invalid) *orientation_invalid = false;
   if (m.angular_velocity_covariance[0] == -1.0 || m.linear_acceleration_covariance[0] == -1.0)
     return Refusal::missing_field;
   usv_fusion::ImuSample s;
@@ -157,9 +160,12 @@ inline Refusal to_imu(const sensor_msgs::Imu& m, double t, const Eigen::Quaterni
   s.accel_mps2 = r * Eigen::Vector3d(m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z);
   s.gyro_rps = r * Eigen::Vector3d(m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z);
   if (m.orientation_covariance[0] != -1.0) {
-    if (!finite_unit(m.orientation)) return Refusal::bad_orientation;
-    // R_enu_base = R_enu_imu * R_imu_base
-    s.orientation = (to_eigen(m.orientation) * q_base_imu.conjugate()).normalized();
+    if (finite_unit(m.orientation)) {
+      // R_enu_base = R_enu_imu * R_imu_base
+      s.orientation = (to_eigen(m.orientation) * q_base_imu.conjugate()).normalized();
+    } else if (orientation_invalid) {
+      *orientation_invalid = true;
+    }
   }
   out = s;
   return Refusal::none;

@@ -46,6 +46,8 @@ struct TopicCounters {
   std::uint64_t pushed = 0;  // samples handed to the engine (which counts each one itself)
   std::array<std::uint64_t, kNumRefusals> refused{};
   std::uint64_t assumed_aligned = 0;  // heading: used without a tf for its frame (taken as the base frame)
+  std::uint64_t orientation_invalid = 0;  // imu: rates and acceleration used, the orientation not (not a unit quaternion)
+  std::string missing_transform;      // "base <- frame" while a frame's messages are refused for want of it
   ros::Time last_receipt;    // ROS time of the last message
   std::uint64_t received_at_last_report = 0;
   std::uint64_t refused_total() const {
