@@ -880,6 +880,35 @@ TEST(Replay, ImuFrameWithoutTfIsNamedInDiagnostics) {
   EXPECT_TRUE(named);
 }
 
+TEST(Replay, FusedFixTellsDeadReckoningFromAGpsAidedFix) {
+  // e: no fix in [100, 130) s. After gps.timeout_s without one its fix/filtered is NO_FIX (the
+  // prediction, its covariance growing); with fixes it is STATUS_FIX.
+  const auto& e = g_replay->out("e");
+  ASSERT_FALSE(e.fix.empty());
+  const double timeout = uf::EngineConfig{}.gps.timeout_s, t0 = t_of(e.fix.front().header.stamp);
+  std::size_t fix_before = 0, no_fix_in = 0, wrong = 0;
+  double var_start = 0, var_end = 0;
+  for (const auto& m : e.fix) {
+    const double t = t_of(m.header.stamp);
+    // 1 Hz fixes: the last before the outage is within a second of its start.
+    const bool aided = t < kOutageStartS + timeout - 1.05 || t > kOutageEndS + 10.0;
+    const bool dr = t > kOutageStartS + timeout + 0.05 && t < kOutageEndS - 0.05;
+    if (t < t0 + 5.0 || (!aided && !dr)) continue;
+    const auto want = aided ? sensor_msgs::NavSatStatus::STATUS_FIX : sensor_msgs::NavSatStatus::STATUS_NO_FIX;
+    if (m.status.status != want) ++wrong;
+    if (aided && t < kOutageStartS) ++fix_before, var_start = m.position_covariance[0];
+    if (dr) ++no_fix_in, var_end = m.position_covariance[0];
+  }
+  std::printf("  e: %zu GPS-aided outputs before the outage, %zu dead reckoning; east variance %.3f -> %.3f m^2\n",
+              fix_before, no_fix_in, var_start, var_end);
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(fix_before, 1000u);
+  EXPECT_GT(no_fix_in, 1000u);
+  EXPECT_GT(var_end, 2.0 * var_start) << "dead reckoning: the covariance grows";
+  const auto& filter = status(e, "filter");
+  EXPECT_GT(value(filter, "gps_used"), 100.0);
+}
+
 TEST(Replay, DatumAsRobotLocalizationsList) {
   // e's datum is robot_localization's form, datum: [lat, lon, yaw].
   const auto& filter = status(g_replay->out("e"), "filter");

@@ -276,6 +276,7 @@ TEST(Odometry, FusedNavSatFix) {
   s.covariance(1, 1) = 0.6;
   s.covariance(0, 1) = s.covariance(1, 0) = 0.1;
   sensor_msgs::NavSatFix m;
+  s.flags = uf::kNavInitialised | uf::kNavGpsAided | uf::kNavCompassAided | uf::kNavImuOk;
   to_navsatfix(s, ros::Time(7, 0), "base_link", m);
   EXPECT_EQ(m.status.status, sensor_msgs::NavSatStatus::STATUS_FIX);
   EXPECT_DOUBLE_EQ(m.latitude, 50.77);
@@ -285,6 +286,12 @@ TEST(Odometry, FusedNavSatFix) {
   EXPECT_DOUBLE_EQ(m.position_covariance[1], 0.1);
   EXPECT_DOUBLE_EQ(m.position_covariance[4], 0.6);
   EXPECT_EQ(m.position_covariance_type, sensor_msgs::NavSatFix::COVARIANCE_TYPE_KNOWN);
+  // Dead reckoning: no fix used within gps.timeout_s. The prediction is published, not as a fix.
+  s.flags = uf::kNavInitialised | uf::kNavDeadReckoning | uf::kNavCompassAided | uf::kNavImuOk;
+  to_navsatfix(s, ros::Time(8, 0), "base_link", m);
+  EXPECT_EQ(m.status.status, sensor_msgs::NavSatStatus::STATUS_NO_FIX);
+  EXPECT_DOUBLE_EQ(m.latitude, 50.77);
+  EXPECT_DOUBLE_EQ(m.position_covariance[0], 0.5);
 }
 
 TEST(TimeBase, StampsSurviveTheRoundTripExactly) {

@@ -259,12 +259,16 @@ inline void to_transform(const usv_fusion::NavState& s, const ros::Time& stamp, 
 }
 
 /// NavState -> sensor_msgs/NavSatFix of the fused position. The filter is planar: altitude is NaN
-/// (the message's "not available") and its variance kUnknownVariance.
+/// (the message's "not available") and its variance kUnknownVariance. The status tells a GPS-aided
+/// position (STATUS_FIX) from dead reckoning (STATUS_NO_FIX: no fix used within gps.timeout_s;
+/// the position is the prediction, its covariance growing), so that a consumer that takes only
+/// fixes, as navsat_transform does, does not take a prediction for one.
 inline void to_navsatfix(const usv_fusion::NavState& s, const ros::Time& stamp, const std::string& frame,
                          sensor_msgs::NavSatFix& m) {
   m.header.stamp = stamp;
   m.header.frame_id = frame;
-  m.status.status = sensor_msgs::NavSatStatus::STATUS_FIX;
+  m.status.status = (s.flags & usv_fusion::kNavGpsAided) && !s.dead_reckoning() ? sensor_msgs::NavSatStatus::STATUS_FIX
+                                                                               : sensor_msgs::NavSatStatus::STATUS_NO_FIX;
   m.status.service = sensor_msgs::NavSatStatus::SERVICE_GPS;
   m.latitude = s.lat_deg;
   m.longitude = s.lon_deg;
