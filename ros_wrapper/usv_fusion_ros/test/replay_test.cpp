@@ -8,7 +8,11 @@
 //   b: as a, but the IMU in a rotated, upside-down imu_link (static tf), nmea_navsat_driver's
 //      compass heading, datum by the ~datum section          -> the same answer as a
 //   c: as a, but no datum, default 50 Hz                  -> origin at the first confirmed fix, rate
-//   d: the raw sentences only (~use_nmea_sentence)         -> accuracy through the library's parser
+//   d: the raw sentences only (~use_nmea_sentence)         -> accuracy through the library's parser;
+//      a few IMU messages in a frame without tf on its (otherwise unused) IMU topic
+//                                                         -> refused, the transform named in diagnostics
+//   e: as c, but every IMU message has a zero quaternion, and a 30 s GPS outage
+//                                                         -> rates used; fix/filtered NO_FIX in the outage
 // Pacing (lockstep): every message has its own stamp; after each one the test waits until a and b
 // have published the odometry that includes it, and c every 20 ms of sim time (d, whose stamps
 // are its receive clock, within one 50 Hz step of the clock: kDLagS). So a loaded
@@ -34,7 +38,9 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <algorithm>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -58,7 +64,12 @@ constexpr double kLockstepTimeoutS = 20.0;
 constexpr double kDLagS = 0.021;      // d (receive-clock stamps) is kept this close to the clock
 constexpr double kHeadingDelayS = 0.003;  // heading stamps trail the measurement (own stamps, no ties)
 constexpr double kVelDelayS = 0.001;      // the velocity (RMC) arrives after the fix (GGA)
-const char* const kNodes[] = {"a", "b", "c", "d"};
+const char* const kNodes[] = {"a", "b", "c", "d", "e"};
+// e's GPS outage: no fix message in [kOutageStartS, kOutageEndS) of scenario time.
+constexpr double kOutageStartS = 100.0;
+constexpr double kOutageEndS = 130.0;
+constexpr int kGhostImu = 5;  // IMU messages sent to d in a frame without tf
+bool in_outage(double t) { return t >= kOutageStartS && t < kOutageEndS; }
 
 ros::Time stamp_of(double t) { return ros::Time(kT0 + t); }
 double t_of(const ros::Time& s) { return s.toSec() - kT0; }
@@ -90,8 +101,10 @@ double yaw_of(const geometry_msgs::Quaternion& q) {
 struct NodeOutput {
   std::vector<nav_msgs::Odometry> odom;
   std::vector<sensor_msgs::NavSatFix> fix;
-  std::map<std::string, diagnostic_msgs::DiagnosticStatus> diag;  // by status name, the latest
+  std::map<std::string, diagnostic_msgs::DiagnosticStatus> diag;  // by status name less "<node>: ", the latest
   ros::Time diag_stamp;
+  std::vector<double> diag_times;  // sim time of every diagnostics message of the node
+  std::vector<std::string> misnamed;  // statuses of the node (by hardware_id) not named "<node>: ..."
   double last_odom_t = -1e9;
 };
 
@@ -128,6 +141,9 @@ class Replay {
     heading_pub_ = nh.advertise<geometry_msgs::QuaternionStamped>("/sim/heading", 100);
     heading_compass_pub_ = nh.advertise<geometry_msgs::QuaternionStamped>("/sim/heading_compass", 100);
     nmea_pub_ = nh.advertise<std_msgs::String>("/sim/nmea", 1000);
+    imu_zero_q_pub_ = nh.advertise<sensor_msgs::Imu>("/sim/imu_zero_q", 1000);
+    fix_outage_pub_ = nh.advertise<sensor_msgs::NavSatFix>("/sim/fix_outage", 100);
+    ghost_imu_pub_ = nh.advertise<sensor_msgs::Imu>("/d/unused/imu", 100);
     const auto hints = ros::TransportHints().tcpNoDelay();
     for (const char* n : kNodes) {
       const std::string k = n;
@@ -187,13 +203,19 @@ class Replay {
   }
   void on_diag(const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
     std::lock_guard<std::mutex> l(mu_);
-    for (const auto& s : m->status) {
-      for (const char* n : kNodes) {
-        if (s.hardware_id == std::string("/") + n + "/fusion") {
-          auto& o = out_[n];
-          o.diag[s.name] = s;
-          o.diag_stamp = m->header.stamp;
-        }
+    for (const char* n : kNodes) {
+      const std::string prefix = std::string(n) + "/fusion: ";  // diagnostic_updater's "<node>: <task>"
+      bool any = false;
+      for (const auto& s : m->status) {
+        const bool named = s.name.compare(0, prefix.size(), prefix) == 0;
+        if (s.hardware_id == std::string("/") + n + "/fusion" && !named) out_[n].misnamed.push_back(s.name);
+        if (!named) continue;
+        out_[n].diag[s.name.substr(prefix.size())] = s;
+        any = true;
+      }
+      if (any) {
+        out_[n].diag_stamp = m->header.stamp;
+        out_[n].diag_times.push_back(t_of(m->header.stamp));
       }
     }
     cv_.notify_all();
@@ -218,8 +240,9 @@ class Replay {
       std::uint32_t n;
     };
     // subscribers per topic: a, c (imu); b (imu_rotated); a, b, c (fix, vel); a, c (heading) ...
-    const Need needs[] = {{&imu_pub_, 2}, {&imu_rot_pub_, 1}, {&fix_pub_, 3}, {&vel_pub_, 3},
-                          {&heading_pub_, 2}, {&heading_compass_pub_, 1}, {&nmea_pub_, 1}};
+    const Need needs[] = {{&imu_pub_, 2}, {&imu_rot_pub_, 1}, {&fix_pub_, 3}, {&vel_pub_, 4},
+                          {&heading_pub_, 3}, {&heading_compass_pub_, 1}, {&nmea_pub_, 1},
+                          {&imu_zero_q_pub_, 1}, {&fix_outage_pub_, 1}, {&ghost_imu_pub_, 1}};
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     for (;;) {
       bool ok = true;
@@ -263,6 +286,12 @@ class Replay {
     for (const auto& sample : r.samples) {
       if (const auto* i = std::get_if<uf::ImuSample>(&sample)) {
         imu_pub_.publish(imu_msg(*i, r.t, "base_link", Eigen::Quaterniond::Identity()));
+        {
+          // What some drivers send without an orientation filter: zeros, the covariance not -1.
+          auto z = imu_msg(*i, r.t, "base_link", Eigen::Quaterniond::Identity());
+          z.orientation.w = z.orientation.x = z.orientation.y = z.orientation.z = 0.0;
+          imu_zero_q_pub_.publish(z);
+        }
         imu_rot_pub_.publish(imu_msg(*i, r.t, "imu_link", q_base_imu().conjugate()));
         ++sent_.imu;
         lockstep({"a", "b"}, r.t);
@@ -280,6 +309,7 @@ class Replay {
         m.position_covariance = {sd * sd, 0, 0, 0, sd * sd, 0, 0, 0, 16.0};
         m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_APPROXIMATED;
         fix_pub_.publish(m);
+        if (!in_outage(r.t)) fix_outage_pub_.publish(m);
         ++sent_.fix;
         if (f->has_position()) {
           ++sent_.good_fix;
@@ -325,6 +355,7 @@ class Replay {
     m.longitude = lon;
     m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
     fix_pub_.publish(m);
+    if (!in_outage(t)) fix_outage_pub_.publish(m);
     ++sent_.fix;
     ++sent_.no_fix;
     lockstep({"a", "b"}, t);
@@ -373,6 +404,13 @@ class Replay {
   void replay() {
     const auto records = usv_fusion_ros::test::replay_records(sim_);
     const auto wall0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kGhostImu; ++i) {  // d has no tf for ghost_imu
+      uf::ImuSample g;
+      g.orientation = Eigen::Quaterniond::Identity();
+      auto m = imu_msg(g, 0.001 * i, "ghost_imu", Eigen::Quaterniond::Identity());
+      m.orientation_covariance[0] = -1.0;
+      ghost_imu_pub_.publish(m);
+    }
     publish_no_fix(0.0, 0.0, 0.0);  // before any fix: must not become the origin
     double clock_t = -1.0;
     int next_no_fix_epoch = 2;
@@ -422,7 +460,7 @@ class Replay {
   uf::sim::Simulator sim_;
   double datum_lat_ = 0, datum_lon_ = 0;
   ros::Publisher clock_pub_, imu_pub_, imu_rot_pub_, fix_pub_, vel_pub_, heading_pub_,
-      heading_compass_pub_, nmea_pub_;
+      heading_compass_pub_, nmea_pub_, imu_zero_q_pub_, fix_outage_pub_, ghost_imu_pub_;
   std::vector<ros::Subscriber> subs_;
   rosgraph_msgs::Clock last_clock_;
   std::mutex mu_;
@@ -599,7 +637,7 @@ TEST(Replay, NoFixIsIgnoredAndCounted) {
   const Sent& s = g_replay->sent();
   ASSERT_GT(s.no_fix, 40u);
   const auto& a = g_replay->out("a");
-  const auto& filter = status(a, "usv_fusion: filter");
+  const auto& filter = status(a, "filter");
   EXPECT_EQ(value(filter, "gps_no_fix"), static_cast<double>(s.no_fix));
   // Had one been used as a fix it would have been gated (1 km off): none was, and every good fix
   // but those that confirmed the initialisation was used (deterministic: the seed is fixed).
@@ -647,7 +685,7 @@ TEST(Replay, ImuInAnotherFrameGivesTheSameAnswer) {
   EXPECT_LT(max_dyaw, 1e-8);
   EXPECT_LT(max_dv, 1e-7);
   EXPECT_LT(max_dcov, 1e-6);
-  const auto& imu = status(b, "usv_fusion: imu/data");
+  const auto& imu = status(b, "imu/data");
   EXPECT_EQ(value(imu, "refused"), 0.0);
   EXPECT_EQ(value(imu, "pushed"), static_cast<double>(g_replay->sent().imu));
 }
@@ -659,7 +697,7 @@ TEST(Replay, OriginIsTheFirstConfirmedFixWithoutADatum) {
   const auto confirm = static_cast<std::size_t>(uf::EngineConfig{}.init.confirm_fixes);
   ASSERT_GE(s.good_fixes.size(), confirm);
   const auto& c = g_replay->out("c");
-  const auto& filter = status(c, "usv_fusion: filter");
+  const auto& filter = status(c, "filter");
   EXPECT_NEAR(value(filter, "origin_lat_deg"), s.good_fixes[confirm - 1].first, 1e-9);
   EXPECT_NEAR(value(filter, "origin_lon_deg"), s.good_fixes[confirm - 1].second, 1e-9);
   // Different origins, one position: c's fused NavSatFix is a's.
@@ -716,7 +754,7 @@ TEST(Replay, Rep105UtmAndMapFrames) {
 
 TEST(Replay, RawNmeaSentencesGoThroughTheLibrarysParser) {
   const auto& d = g_replay->out("d");
-  const auto& nmea = status(d, "usv_fusion: nmea_sentence");
+  const auto& nmea = status(d, "nmea_sentence");
   EXPECT_EQ(value(nmea, "received"), static_cast<double>(g_replay->sent().sentences));
   EXPECT_EQ(value(nmea, "sentences_accepted"), static_cast<double>(g_replay->sent().sentences));
   EXPECT_EQ(value(nmea, "sentences_rejected"), 0.0);
@@ -737,7 +775,7 @@ TEST(Replay, EveryMessageIsAccountedFor) {
       {"d", "nmea_sentence", s.sentences}};
   for (const auto& e : expects) {
     SCOPED_TRACE(std::string(e.node) + " " + e.topic);
-    const auto& st = status(g_replay->out(e.node), std::string("usv_fusion: ") + e.topic);
+    const auto& st = status(g_replay->out(e.node), e.topic);
     EXPECT_EQ(value(st, "received"), static_cast<double>(e.n)) << "messages lost before the node";
     EXPECT_EQ(value(st, "refused"), 0.0);
   }
@@ -745,14 +783,137 @@ TEST(Replay, EveryMessageIsAccountedFor) {
     SCOPED_TRACE(n);
     const auto& out = g_replay->out(n);
     double pushed = 0;
-    for (const char* t : {"fix", "vel", "heading", "imu/data"}) pushed += value(status(out, std::string("usv_fusion: ") + t), "pushed");
-    const auto& f = status(out, "usv_fusion: filter");
+    for (const char* t : {"fix", "vel", "heading", "imu/data"}) pushed += value(status(out, t), "pushed");
+    const auto& f = status(out, "filter");
     EXPECT_EQ(value(f, "samples"), pushed) << "the engine accounts for every sample the node pushed";
     EXPECT_EQ(value(f, "out_of_order"), 0.0);
     EXPECT_EQ(value(f, "non_finite"), 0.0);
     EXPECT_EQ(value(f, "filter_faults"), 0.0);
     EXPECT_EQ(value(f, "initialisations"), 1.0);
   }
+}
+
+TEST(Replay, EachInstanceNamesItsDiagnostics) {
+  // Four instances publish on one /diagnostics: every status is "<node>: <task>", as
+  // diagnostic_updater names them, so a and b each have their own "filter" and topics.
+  std::set<std::string> names;
+  for (const char* n : kNodes) {
+    SCOPED_TRACE(n);
+    const auto& o = g_replay->out(n);
+    EXPECT_TRUE(o.misnamed.empty()) << "e.g. '" << (o.misnamed.empty() ? "" : o.misnamed.front()) << "'";
+    EXPECT_EQ(o.diag.count("filter"), 1u);
+    for (const auto& kv : o.diag) names.insert(std::string(n) + "/fusion: " + kv.first);
+  }
+  std::size_t total = 0;
+  for (const char* n : kNodes) total += g_replay->out(n).diag.size();
+  const auto& a = g_replay->out("a");
+  const auto& b = g_replay->out("b");
+  ASSERT_TRUE(a.diag.count("filter") && b.diag.count("filter"));
+  EXPECT_EQ(a.diag.at("filter").name, "a/fusion: filter");
+  EXPECT_EQ(b.diag.at("filter").name, "b/fusion: filter");
+  EXPECT_EQ(names.size(), total);
+}
+
+double median_interval(const std::vector<double>& t) {
+  std::vector<double> d;
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  if (d.empty()) return std::nan("");
+  std::sort(d.begin(), d.end());
+  return d[d.size() / 2];
+}
+
+TEST(Replay, DiagnosticPeriodParameter) {
+  // c has ~diagnostic_period 0.5, a the default 1 s (sim time).
+  const double a = median_interval(g_replay->out("a").diag_times), c = median_interval(g_replay->out("c").diag_times);
+  std::printf("  diagnostics every %.3f s (a), %.3f s (c)\n", a, c);
+  EXPECT_NEAR(a, 1.0, 0.02);
+  EXPECT_NEAR(c, 0.5, 0.02);
+}
+
+TEST(Replay, TopicThatNeverArrivesIsWarnAfterItsTimeout) {
+  // d reads the sentences only: its vel topic never has a message.
+  const auto& vel = status(g_replay->out("d"), "vel");
+  EXPECT_EQ(vel.level, diagnostic_msgs::DiagnosticStatus::WARN) << vel.message;
+  EXPECT_NE(vel.message.find("no message since the node started"), std::string::npos) << vel.message;
+  EXPECT_EQ(value(vel, "received"), 0.0);
+  // a's IMU did arrive (it has timed out since the replay ended: that is another message).
+  const auto& imu = status(g_replay->out("a"), "imu/data");
+  EXPECT_GT(value(imu, "received"), 0.0);
+  EXPECT_EQ(imu.message.find("since the node started"), std::string::npos) << imu.message;
+}
+
+TEST(Replay, ImuWithAZeroQuaternionStillGivesItsRatesAndAcceleration) {
+  const auto& e = g_replay->out("e");
+  const auto& imu = status(e, "imu/data");
+  const double n = static_cast<double>(g_replay->sent().imu);
+  EXPECT_EQ(value(imu, "received"), n);
+  EXPECT_EQ(value(imu, "pushed"), n) << "no message refused whole";
+  EXPECT_EQ(value(imu, "refused"), 0.0);
+  EXPECT_EQ(value(imu, "orientation_invalid"), n);
+  EXPECT_NE(imu.message.find("orientations not a unit quaternion"), std::string::npos) << imu.message;
+  // The rates drive the filter: e's heading agrees with a's outside the outage.
+  const auto& a = g_replay->out("a");
+  std::map<std::uint64_t, const nav_msgs::Odometry*> by_stamp;
+  for (const auto& m : a.odom) by_stamp[m.header.stamp.toNSec()] = &m;
+  double max_dyaw = 0;
+  std::size_t matched = 0;
+  for (const auto& m : e.odom) {
+    const double t = t_of(m.header.stamp);
+    if (t < t_of(e.odom.front().header.stamp) + kSettleS || (t > kOutageStartS && t < kOutageEndS + 20.0)) continue;
+    const auto it = by_stamp.find(m.header.stamp.toNSec());
+    if (it == by_stamp.end()) continue;
+    ++matched;
+    max_dyaw = std::max(max_dyaw, std::abs(uf::wrap_pi(yaw_of(m.pose.pose.orientation) - yaw_of(it->second->pose.pose.orientation))));
+  }
+  std::printf("  e vs a (zero quaternions) over %zu outputs: max |dyaw| %.3f deg\n", matched, uf::rad2deg(max_dyaw));
+  EXPECT_GT(matched, 1000u);
+  EXPECT_LT(uf::rad2deg(max_dyaw), 2.0);
+}
+
+TEST(Replay, ImuFrameWithoutTfIsNamedInDiagnostics) {
+  const auto& imu = status(g_replay->out("d"), "imu/data");
+  EXPECT_EQ(imu.level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_NE(imu.message.find("no transform base_link <- ghost_imu"), std::string::npos) << imu.message;
+  EXPECT_EQ(value(imu, "refused_no_transform"), static_cast<double>(kGhostImu));
+  bool named = false;
+  for (const auto& kv : imu.values) named = named || (kv.key == "missing_transform" && kv.value == "base_link <- ghost_imu");
+  EXPECT_TRUE(named);
+}
+
+TEST(Replay, FusedFixTellsDeadReckoningFromAGpsAidedFix) {
+  // e: no fix in [100, 130) s. After gps.timeout_s without one its fix/filtered is NO_FIX (the
+  // prediction, its covariance growing); with fixes it is STATUS_FIX.
+  const auto& e = g_replay->out("e");
+  ASSERT_FALSE(e.fix.empty());
+  const double timeout = uf::EngineConfig{}.gps.timeout_s, t0 = t_of(e.fix.front().header.stamp);
+  std::size_t fix_before = 0, no_fix_in = 0, wrong = 0;
+  double var_start = 0, var_end = 0;
+  for (const auto& m : e.fix) {
+    const double t = t_of(m.header.stamp);
+    // 1 Hz fixes: the last before the outage is within a second of its start.
+    const bool aided = t < kOutageStartS + timeout - 1.05 || t > kOutageEndS + 10.0;
+    const bool dr = t > kOutageStartS + timeout + 0.05 && t < kOutageEndS - 0.05;
+    if (t < t0 + 5.0 || (!aided && !dr)) continue;
+    const auto want = aided ? sensor_msgs::NavSatStatus::STATUS_FIX : sensor_msgs::NavSatStatus::STATUS_NO_FIX;
+    if (m.status.status != want) ++wrong;
+    if (aided && t < kOutageStartS) ++fix_before, var_start = m.position_covariance[0];
+    if (dr) ++no_fix_in, var_end = m.position_covariance[0];
+  }
+  std::printf("  e: %zu GPS-aided outputs before the outage, %zu dead reckoning; east variance %.3f -> %.3f m^2\n",
+              fix_before, no_fix_in, var_start, var_end);
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(fix_before, 1000u);
+  EXPECT_GT(no_fix_in, 1000u);
+  EXPECT_GT(var_end, 2.0 * var_start) << "dead reckoning: the covariance grows";
+  const auto& filter = status(e, "filter");
+  EXPECT_GT(value(filter, "gps_used"), 100.0);
+}
+
+TEST(Replay, DatumAsRobotLocalizationsList) {
+  // e's datum is robot_localization's form, datum: [lat, lon, yaw].
+  const auto& filter = status(g_replay->out("e"), "filter");
+  EXPECT_NEAR(value(filter, "origin_lat_deg"), g_replay->datum_lat(), 1e-9);
+  EXPECT_NEAR(value(filter, "origin_lon_deg"), g_replay->datum_lon(), 1e-9);
 }
 
 int main(int argc, char** argv) {
