@@ -17,6 +17,7 @@
 #include "usv_fusion/nmea/framer.hpp"
 #include "usv_fusion/replay/log.hpp"
 #include "usv_fusiond/clock.hpp"
+#include "usv_fusiond/device_lock.hpp"
 
 namespace asio = boost::asio;
 
@@ -98,6 +99,8 @@ class DeviceChannel {
     stats_.open_failures.add();
     set_error(why);
   }
+  void on_in_use() { stats_.in_use_refusals.add(); }
+  void on_device_changed() { stats_.device_changes.add(); }
 
   /// The device went away (EOF, EIO, reset): a partial line is dropped and counted.
   void on_close(const std::string& why) {
@@ -172,8 +175,7 @@ template <class Derived, class Stream> class ReconnectingSource : public ByteSou
     stopping_ = true;
     timer_.cancel();
     self().cancel_pending();
-    boost::system::error_code ec;
-    stream_.close(ec);
+    close_stream();
   }
 
  protected:
@@ -183,12 +185,17 @@ template <class Derived, class Stream> class ReconnectingSource : public ByteSou
     read();
   }
   void failed(const std::string& why) {
-    boost::system::error_code ignored;
-    stream_.close(ignored);
+    close_stream();
     ch_.on_open_failed(why);
     retry();
   }
   void cancel_pending() {}
+  void before_close() {}
+  void close_stream() {
+    if (stream_.is_open()) self().before_close();
+    boost::system::error_code ignored;
+    stream_.close(ignored);
+  }
 
   DeviceChannel& ch_;
   Stream stream_;
@@ -203,8 +210,7 @@ template <class Derived, class Stream> class ReconnectingSource : public ByteSou
       if (n > 0) ch_.on_bytes(buf_.data(), n, stamp);
       if (stopping_) return;
       if (ec) {
-        boost::system::error_code ignored;
-        stream_.close(ignored);
+        close_stream();
         ch_.on_close(self().closed_text(ec));
         retry();
         return;
@@ -225,8 +231,9 @@ template <class Derived, class Stream> class ReconnectingSource : public ByteSou
   std::array<char, 4096> buf_{};
 };
 
-/// A serial device or pseudo-terminal, raw 8N1 at the configured rate. Reopened (same path, so a
-/// udev or emulator symlink may point elsewhere by then) after EOF/EIO, with a backoff.
+/// A serial device or pseudo-terminal, raw 8N1 at the configured rate, held exclusively
+/// (device_lock.hpp). Reopened (same path, so a udev or emulator symlink may point elsewhere by
+/// then) after EOF/EIO, with a backoff; a reopen that finds another device there is counted.
 class SerialSource final : public ReconnectingSource<SerialSource, asio::serial_port> {
  public:
   SerialSource(asio::io_context& io, const DeviceSpec& spec, DeviceChannel& ch, ReconnectPolicy p)
@@ -235,21 +242,39 @@ class SerialSource final : public ReconnectingSource<SerialSource, asio::serial_
   void open() {
     if (stopping_) return;
     boost::system::error_code ec;
-    stream_.open(spec_.path, ec);
+    std::string why;
+    OpenRefusal refusal = OpenRefusal::none;
+    DeviceIdentity id;
+    const int fd = open_device_exclusive(spec_.path, why, refusal, id);
+    if (fd < 0) {
+      if (refusal == OpenRefusal::in_use) ch_.on_in_use();
+      return failed("open " + spec_.path + ": " + why);
+    }
+    stream_.assign(fd, ec);
+    if (ec) {
+      release_device_exclusive(fd);
+      ::close(fd);
+    }
     if (!ec) stream_.set_option(asio::serial_port_base::baud_rate(spec_.baud), ec);
     if (!ec) stream_.set_option(asio::serial_port_base::character_size(8), ec);
     if (!ec) stream_.set_option(asio::serial_port_base::parity(asio::serial_port_base::parity::none), ec);
     if (!ec) stream_.set_option(asio::serial_port_base::stop_bits(asio::serial_port_base::stop_bits::one), ec);
     if (!ec) stream_.set_option(asio::serial_port_base::flow_control(asio::serial_port_base::flow_control::none), ec);
     if (ec) return failed("open " + spec_.path + ": " + ec.message());
+    if (id.known) {
+      if (identity_.known && !identity_.same_as(id)) ch_.on_device_changed();
+      identity_ = id;
+    }
     opened();
   }
+  void before_close() { release_device_exclusive(stream_.native_handle()); }
   std::string closed_text(const boost::system::error_code& ec) const {
     return spec_.path + ": " + (ec == asio::error::eof ? std::string("end of file") : ec.message());
   }
 
  private:
   DeviceSpec spec_;
+  DeviceIdentity identity_;  // the device last opened at this path
 };
 
 /// NMEA over TCP: a client of a gpsd-style or multiplexer feed; reconnects with a backoff.

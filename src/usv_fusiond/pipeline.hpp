@@ -86,6 +86,8 @@ struct ErrorText {
 struct DeviceStats {
   std::atomic<bool> configured{false}, connected{false}, finished{false};
   Counter opens, open_failures, disconnects;
+  Counter in_use_refusals;  // open failures because another program holds the device
+  Counter device_changes;   // reopens that found a different device at the path
   Counter bytes, lines, framing, too_long, non_printable, cut_off, partial_at_disconnect;
   Counter forwarded, discarded_stopped, overflow;  // lines = forwarded + discarded_stopped + overflow
   Counter log_malformed, log_untimed;              // log sources only

@@ -46,6 +46,8 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
     o.opens = d.opens.get();
     o.reconnects = d.reconnects();
     o.open_failures = d.open_failures.get();
+    o.in_use_refusals = d.in_use_refusals.get();
+    o.device_changes = d.device_changes.get();
     o.disconnects = d.disconnects.get();
     o.rate_hz = d.rate_hz.load();
     o.gap_total_s = ns_to_s(d.gap_total_ns.load());
@@ -163,6 +165,8 @@ std::string status_json(const StatusData& s) {
                            {"opens", d.opens},
                            {"reconnects", d.reconnects},
                            {"open_failures", d.open_failures},
+                           {"in_use_refusals", d.in_use_refusals},
+                           {"device_changes", d.device_changes},
                            {"disconnects", d.disconnects},
                            {"rate_hz", round_to(d.rate_hz, 0.01)},
                            {"gap_total_s", round_to(d.gap_total_s, 1e-4)},

@@ -34,6 +34,7 @@ struct DeviceStatus {
   std::uint64_t framing = 0, too_long = 0, non_printable = 0, cut_off = 0, partial_at_disconnect = 0;
   std::uint64_t log_malformed = 0, log_untimed = 0;
   std::uint64_t opens = 0, reconnects = 0, open_failures = 0, disconnects = 0;
+  std::uint64_t in_use_refusals = 0, device_changes = 0;
   double rate_hz = 0.0, gap_total_s = 0.0, last_gap_s = 0.0;
   double age_s = -1.0;   // since the last line; -1: none yet
   double down_s = 0.0;   // disconnected for this long

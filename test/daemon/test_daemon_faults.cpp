@@ -3,11 +3,15 @@
 // oversized lines, NMEA over TCP with a reconnect, a log source, a clean shutdown on every signal
 // that asks a process to end (SIGTERM, SIGINT, SIGHUP, SIGQUIT) with the
 // record flushed and complete, real-time scheduling refused (the EPERM fallback), and the
-// refusal to listen on a non-loopback address without a token.
+// refusal to listen on a non-loopback address without a token, a terminal that another program
+// holds (refused, its data left alone) and a device path that comes back naming another device.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <netinet/in.h>
+#include <sys/file.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <sys/stat.h>
 
@@ -408,4 +412,69 @@ TEST(DaemonFaults, EmulatorExitsOnSigtermWhenNothingReadsItsPorts) {
   emu.signal(SIGTERM);
   EXPECT_NE(emu.wait(10.0), -1) << "still running 10 s after SIGTERM";
   EXPECT_LT(mono_s() - t0, 5.0);
+}
+
+TEST(DaemonFaults, ATerminalThatAnotherProgramHoldsIsNotTakenAsASensor) {
+  if (!have_programs()) GTEST_SKIP();
+  Scratch dir("locked");
+  PtySensor gps(dir / "gps");
+  // The link now names a terminal that another program has open and locked, as gpsd or a
+  // terminal program does.
+  const int owner = ::open(gps.link().c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+  ASSERT_GE(owner, 0);
+  ASSERT_EQ(::flock(owner, LOCK_EX | LOCK_NB), 0);
+  int waiting = 0;
+  for (int i = 0; i < 5; ++i) {
+    gps.line(gga(i));
+    waiting += static_cast<int>(gga(i).size() + 2);
+  }
+  ASSERT_TRUE(eventually([&] { return gps.unread() == waiting; }, 5));
+  Daemon d(dir, {"--gps", (dir / "gps").string(), "--autostart", "--reconnect-max", "0.2"});
+  ASSERT_TRUE(d.ready()) << d.process().err();
+  ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "gps"), "in_use_refusals") >= 2; }, 10));
+  auto g = device(status_of(d), "gps");
+  EXPECT_FALSE(g["connected"].get<bool>());
+  EXPECT_EQ(u64(g, "lines"), 0u);
+  EXPECT_EQ(u64(g, "bytes"), 0u);
+  EXPECT_GE(u64(g, "open_failures"), u64(g, "in_use_refusals"));
+  EXPECT_NE(g["last_error"].get<std::string>().find("in use by another program"), std::string::npos) << g.dump();
+  EXPECT_EQ(gps.unread(), waiting) << "its data was left for its owner";
+  // Once the owner lets go, the device is the daemon's, and nobody else's while it has it.
+  ASSERT_EQ(::flock(owner, LOCK_UN), 0);
+  ::close(owner);
+  EXPECT_TRUE(eventually([&] { return u64(device(status_of(d), "gps"), "lines") == 5; }, 10));
+  const int late = ::open(gps.link().c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+  if (late < 0) {
+    EXPECT_EQ(errno, EBUSY);  // TIOCEXCL: unprivileged programs cannot open it
+  } else {
+    EXPECT_NE(::flock(late, LOCK_EX | LOCK_NB), 0);  // root passes TIOCEXCL; the lock still says no
+    ::close(late);
+  }
+  EXPECT_EQ(u64(device(status_of(d), "gps"), "device_changes"), 0u);
+  EXPECT_EQ(d.terminate(), 0);
+}
+
+TEST(DaemonFaults, AReopenThatFindsAnotherDeviceAtThePathIsCounted) {
+  if (!have_programs()) GTEST_SKIP();
+  Scratch dir("changed");
+  PtySensor gps(dir / "gps");
+  PtySensor other(dir / "other");  // alive throughout, so the two terminals differ
+  Daemon d(dir, {"--gps", (dir / "gps").string(), "--autostart", "--reconnect-max", "0.2"});
+  ASSERT_TRUE(d.ready()) << d.process().err();
+  ASSERT_TRUE(eventually([&] { return device(status_of(d), "gps")["connected"] == true; }, 10));
+  gps.line(gga(0));
+  ASSERT_TRUE(gps.drained());
+  // Unplugged; the path then names the other terminal, as a udev link might after a replug.
+  gps.unplug();
+  ASSERT_TRUE(eventually([&] { return device(status_of(d), "gps")["connected"] == false; }, 10));
+  const fs::path target = fs::read_symlink(other.link());
+  ASSERT_EQ(::symlink(target.c_str(), (dir / "gps").c_str()), 0);
+  ASSERT_TRUE(eventually([&] { return device(status_of(d), "gps")["connected"] == true; }, 10));
+  other.line(gga(1));
+  ASSERT_TRUE(eventually([&] { return u64(device(status_of(d), "gps"), "lines") == 2; }, 10));
+  auto g = device(status_of(d), "gps");
+  EXPECT_EQ(u64(g, "device_changes"), 1u) << g.dump();
+  EXPECT_EQ(u64(g, "reconnects"), 1u);
+  EXPECT_EQ(u64(g, "in_use_refusals"), 0u);
+  EXPECT_EQ(d.terminate(), 0);
 }
