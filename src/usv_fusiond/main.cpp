@@ -176,7 +176,8 @@ void print_summary(const Pipeline& p, const DaemonInfo& info) {
   if (!info.record_path.empty())
     std::cerr << kProgram << ": recorded " << s.records << " sentences to " << info.record_path << " ("
               << f.record_overflows << " record overflows, " << s.record_errors << " write errors, " << s.records_lost
-              << " lost" << (s.record_failed ? "; WRITE FAILED: " + s.record_error : "") << ")\n";
+              << " lost, " << f.record_junk_dropped << " rejected lines past the allowance not recorded"
+              << (s.record_failed ? "; WRITE FAILED: " + s.record_error : "") << ")\n";
 }
 
 }  // namespace

@@ -198,6 +198,7 @@ struct FusionSnapshot {
   FixInfo fix;
   std::uint64_t lines = 0;             // lines taken from the queue
   std::uint64_t records_queued = 0, record_overflows = 0;
+  std::uint64_t record_junk_dropped = 0;  // rejected lines past the record's per-second allowance
   std::uint64_t states_queued = 0, state_overflows = 0;
   bool initialised = false;
   double engine_time = 0.0;

@@ -218,6 +218,7 @@ std::string status_json(const StatusData& s) {
                {"state_overflows", f.state_overflows},
                {"records_queued", f.records_queued},
                {"record_overflows", f.record_overflows},
+               {"record_junk_dropped", f.record_junk_dropped},
                {"replay",
                 json{{"lines", f.replay.lines},
                      {"rejected", f.replay.rejected},

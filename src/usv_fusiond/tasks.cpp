@@ -74,9 +74,13 @@ void FusionTask::drain() {
   };
   pipe_.lines.consume_all([&](const LineItem& item) {
     if (release < 0) release = item.stamp_ns;
+    const std::uint64_t rejected_before = record_ ? replay_.decoder().counters().rejected_total() : 0;
     replay_.feed(item.t, item.sentence(), on_state, on_sample);
     ++snap_.lines;
-    if (record_) {
+    if (record_ && replay_.decoder().counters().rejected_total() != rejected_before &&
+        !record_rejected_allowed(item.stamp_ns)) {
+      ++snap_.record_junk_dropped;
+    } else if (record_) {
       if (pipe_.records.push(item)) {
         ++snap_.records_queued;
       } else {
@@ -92,6 +96,14 @@ void FusionTask::drain() {
   if (records_pending >= kRecordWakeThreshold) pipe_.record_wake.notify();
   publish();
   pipe_.tasks[kTaskFusion].record(release, start, mono_ns());
+}
+
+bool FusionTask::record_rejected_allowed(std::int64_t stamp_ns) {
+  if (stamp_ns - rejected_window_ns_ >= kRecordRejectedWindowNs) {
+    rejected_window_ns_ = stamp_ns;
+    rejected_in_window_ = 0;
+  }
+  return ++rejected_in_window_ <= kRecordRejectedPerSecond;
 }
 
 void FusionTask::publish() {

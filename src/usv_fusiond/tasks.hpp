@@ -36,6 +36,12 @@ class FusionTask {
   void publish();
 
   static constexpr std::size_t kRecordWakeThreshold = 4096;
+  // Lines the decoder rejects (junk, or types it does not decode such as GSV) are recorded up to
+  // this many a second: enough for a receiver's own extra sentences, while a flood of framable
+  // junk cannot fill the disk. The rest are counted (record_junk_dropped), not recorded.
+  static constexpr std::uint64_t kRecordRejectedPerSecond = 200;
+  static constexpr std::int64_t kRecordRejectedWindowNs = 1000000000LL;
+  bool record_rejected_allowed(std::int64_t stamp_ns);
   Pipeline& pipe_;
   usv_fusion::FusionEngine engine_;
   usv_fusion::Replay<usv_fusion::FusionEngine> replay_;
@@ -45,6 +51,8 @@ class FusionTask {
   usv_fusion::NavState last_state_;
   double last_gga_t_ = -1e9;
   bool pushed_ = false;
+  std::int64_t rejected_window_ns_ = 0;  // start of the current second of rejected lines
+  std::uint64_t rejected_in_window_ = 0;
 };
 
 class OutputTask {

@@ -158,3 +158,29 @@ TEST(DaemonRecord, AStalledFifoHoldsBackNeitherTheStreamsNorShutdown) {
   EXPECT_NE(d.process().err().find(" lost"), std::string::npos);
   ::close(reader);
 }
+
+TEST(DaemonRecord, AFloodOfJunkLinesIsCappedInTheRecordAndCounted) {
+  if (!have_programs()) GTEST_SKIP();
+  Scratch dir("junk");
+  PtySensor gps(dir / "gps");
+  const fs::path rec = dir / "rec.log";
+  Daemon d(dir, {"--gps", (dir / "gps").string(), "--autostart", "--record", rec.string()});
+  ASSERT_TRUE(d.ready()) << d.process().err();
+  ASSERT_TRUE(eventually([&] { return device(status_of(d), "gps")["connected"] == true; }, 10));
+  // Lines that frame but that no decoder knows, far more in a second than the allowance.
+  constexpr int kJunk = 3000, kGood = 10;
+  for (int i = 0; i < kJunk; ++i) gps.line("$GPZZZ,junk," + std::to_string(i));
+  for (int i = 0; i < kGood; ++i) gps.line(gga(i));
+  ASSERT_TRUE(gps.drained());
+  ASSERT_TRUE(eventually([&] { return u64(status_of(d)["fusion"], "lines") == kJunk + kGood; }, 10));
+  const auto st = status_of(d);
+  const std::uint64_t dropped = u64(st["fusion"], "record_junk_dropped");
+  EXPECT_GE(dropped, static_cast<std::uint64_t>(kJunk) / 2) << st["fusion"].dump();
+  EXPECT_EQ(u64(st["fusion"], "records_queued") + dropped, static_cast<std::uint64_t>(kJunk + kGood))
+      << "every line is either queued for the record or counted";
+  EXPECT_EQ(st["fusion"]["decoder"]["accepted"]["GGA"].get<int>(), kGood);
+  EXPECT_EQ(d.terminate(), 0) << d.process().err();
+  const std::string text = slurp(rec);
+  EXPECT_EQ(sentences_in(text), static_cast<std::uint64_t>(kJunk + kGood) - dropped);
+  EXPECT_NE(text.find("$GPGGA"), std::string::npos) << "the good lines are all recorded";
+}
