@@ -77,6 +77,7 @@ struct Options {
   double rate_hz = 10.0, idle_timeout_s = 300.0, write_timeout_s = 10.0, reconnect_max_s = 1.0, nmea_rate_hz = 0.0;
   std::size_t max_clients = 16, client_buffer = 65536, max_feed_clients = 8, max_unauthenticated = 4;
   double auth_timeout_s = 10.0;
+  std::uint64_t record_max_bytes = 0;  // 0: one file, no rotation
   int rt_base = 10;
   int cpu = -1;
 };
@@ -191,6 +192,9 @@ static int program_main(int argc, char** argv) {
   app.add_option("--listen", o.listen, "control server address HOST:PORT (port 0: any free port)")->required();
   app.add_option("--token-file", o.token_file, "file whose first line is the clients' AUTH token");
   app.add_option("--record", o.record, "record every sentence received to this timestamped log (replayable by fuse_log)");
+  app.add_option("--record-max-bytes", o.record_max_bytes,
+                 "rotate the record past this size: LOG renamed LOG.1 (LOG.1 to LOG.2 ...), 9 kept; 0: never")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 50));
   app.add_option("--config", o.config, "engine configuration (YAML); the defaults without it");
   app.add_flag("--insecure", o.insecure, "allow a non-loopback listen address without a token");
   app.add_option("--nmea-listen", o.nmea_listen,
@@ -342,7 +346,7 @@ static int program_main(int argc, char** argv) {
       if (info.configured[static_cast<std::size_t>(r)])
         header += std::string("\n") + role_name(r) + ": " + info.device_text[static_cast<std::size_t>(r)];
     std::string err;
-    if (!record.open(o.record, header, err)) {
+    if (!record.open(o.record, header, o.record_max_bytes, err)) {
       std::cerr << kProgram << ": " << err << "\n";
       return 2;
     }

@@ -104,6 +104,8 @@ struct OutputStats {
   Counter record_lost;      // sentences that never reached it (buffer full, or unwritten at the end)
   Counter record_buffered;  // sentences waiting to be written (a level, not a count)
   Counter record_errors;    // failed writes
+  Counter record_rotations, record_rotation_failures;  // --record-max-bytes: files begun; renames/creates that failed
+  Counter record_files_removed;  // rotated files deleted as the oldest beyond those kept
   std::atomic<bool> recording{false};
   std::atomic<bool> record_failed{false};  // the last write failed: the record is not being written now
   SeqLock<ErrorText> record_error;          // why

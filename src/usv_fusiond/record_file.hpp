@@ -66,6 +66,7 @@ class RecordFile {
       if (n > 0) {
         account(off, static_cast<std::size_t>(n));
         off += static_cast<std::size_t>(n);
+        bytes_ += static_cast<std::uint64_t>(n);
         continue;
       }
       if (n < 0 && errno == EINTR) continue;
@@ -96,6 +97,7 @@ class RecordFile {
   }
 
   std::uint64_t written() const { return written_; }   // sentences the file has taken
+  std::uint64_t bytes() const { return bytes_; }       // bytes the file has taken
   std::uint64_t lost() const { return lost_; }         // sentences never written
   std::uint64_t buffered() const { return sentences_buffered_; }
   std::uint64_t errors() const { return errors_; }     // failed write() calls
@@ -189,6 +191,7 @@ class RecordFile {
   BoundedBuf buf_;
   std::ostream out_;
   usv_fusion::LogWriter writer_;
+  std::uint64_t bytes_ = 0;
   std::uint64_t written_ = 0, lost_ = 0, lost_here_ = 0, sentences_buffered_ = 0, errors_ = 0;
   int error_ = 0;
 };

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include "usv_fusiond/clock.hpp"
@@ -25,7 +26,11 @@ RecordTask::~RecordTask() {
   if (timer_fd_ >= 0) ::close(timer_fd_);
 }
 
-bool RecordTask::open(const std::string& path, const std::string& header, std::string& error) {
+bool RecordTask::open(const std::string& path, const std::string& header, std::uint64_t max_bytes,
+                      std::string& error) {
+  path_ = path;
+  header_ = header;
+  max_bytes_ = max_bytes;
   file_ = std::make_unique<RecordFile>();
   std::string why;
   if (!file_->open(path, why)) {
@@ -33,17 +38,60 @@ bool RecordTask::open(const std::string& path, const std::string& header, std::s
     file_.reset();
     return false;
   }
-  std::size_t b = 0;
-  while (b < header.size()) {  // each header line as a comment
-    const auto e = header.find('\n', b);
-    file_->comment(std::string_view(header).substr(b, e == std::string::npos ? std::string::npos : e - b));
-    if (e == std::string::npos) break;
-    b = e + 1;
-  }
+  write_header(*file_, part_);
   file_->flush();
   publish();
   pipe_.output.recording.store(true);
   return true;
+}
+
+void RecordTask::write_header(RecordFile& f, int part) {
+  std::size_t b = 0;
+  while (b < header_.size()) {  // each header line as a comment
+    const auto e = header_.find('\n', b);
+    f.comment(std::string_view(header_).substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  if (part > 1) f.comment("part " + std::to_string(part) + " of the record (rotated at " + std::to_string(max_bytes_) + " bytes)");
+}
+
+std::string RecordTask::end_line(const RecordFile& f) const {
+  // What is still buffered now is lost at close: the end line says so.
+  const std::uint64_t unwritten = f.lost() + f.buffered();
+  std::string end = "end of record: " + std::to_string(f.written()) + " sentences";
+  if (unwritten > 0) end += ", " + std::to_string(unwritten) + " lost";
+  return end;
+}
+
+void RecordTask::maybe_rotate() {
+  // Only between whole flushes: every line taken so far is in the file being ended.
+  if (!file_ || max_bytes_ == 0 || file_->bytes() < max_bytes_ || file_->buffered() > 0 || file_->error() != 0) return;
+  auto numbered = [&](int k) { return path_ + "." + std::to_string(k); };
+  // The current file goes to PATH.1 first (its descriptor stays valid), so that a new PATH can
+  // be created; if that fails the current file (now PATH.1) goes on and rotation is tried later.
+  if (::unlink(numbered(kKeptFiles).c_str()) == 0) pipe_.output.record_files_removed.add();  // the oldest, by design
+  for (int k = kKeptFiles - 1; k >= 1; --k) ::rename(numbered(k).c_str(), numbered(k + 1).c_str());
+  if (::rename(path_.c_str(), numbered(1).c_str()) != 0) {
+    pipe_.output.record_rotation_failures.add();
+    return;
+  }
+  auto next = std::make_unique<RecordFile>();
+  std::string why;
+  if (!next->open(path_, why)) {
+    pipe_.output.record_rotation_failures.add();
+    ::rename(numbered(1).c_str(), path_.c_str());
+    return;
+  }
+  file_->comment(end_line(*file_) + "; continued in " + path_);
+  file_->close();
+  done_written_ += file_->written();
+  done_lost_ += file_->lost();
+  done_errors_ += file_->errors();
+  file_ = std::move(next);
+  write_header(*file_, ++part_);
+  file_->flush();
+  pipe_.output.record_rotations.add();
 }
 
 void RecordTask::stop() {
@@ -69,6 +117,7 @@ void RecordTask::run() {
     }
     drain();
     if (file_) file_->flush();
+    maybe_rotate();
     publish();
     if (stop_.load(std::memory_order_acquire)) break;
   }
@@ -85,10 +134,10 @@ void RecordTask::drain() {
 void RecordTask::publish() {
   if (!file_) return;
   OutputStats& o = pipe_.output;
-  o.records.set(file_->written());
-  o.record_lost.set(file_->lost());
+  o.records.set(done_written_ + file_->written());
+  o.record_lost.set(done_lost_ + file_->lost());
   o.record_buffered.set(file_->buffered());
-  o.record_errors.set(file_->errors());
+  o.record_errors.set(done_errors_ + file_->errors());
   const bool failed = file_->error() != 0;
   if (failed) {
     ErrorText e;
@@ -101,11 +150,7 @@ void RecordTask::publish() {
 void RecordTask::close() {
   if (!file_) return;
   file_->flush();
-  // What is still buffered now is lost at close: the end line says so.
-  const std::uint64_t unwritten = file_->lost() + file_->buffered();
-  std::string end = "end of record: " + std::to_string(file_->written()) + " sentences";
-  if (unwritten > 0) end += ", " + std::to_string(unwritten) + " lost";
-  file_->comment(end);
+  file_->comment(end_line(*file_));
   file_->close();
   publish();
   file_.reset();

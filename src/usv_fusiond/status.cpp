@@ -69,6 +69,9 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.record_failed = p.output.record_failed.load();
   s.records_lost = p.output.record_lost.get();
   s.record_buffered = p.output.record_buffered.get();
+  s.record_rotations = p.output.record_rotations.get();
+  s.record_rotation_failures = p.output.record_rotation_failures.get();
+  s.record_files_removed = p.output.record_files_removed.get();
   if (s.record_failed) s.record_error = p.output.record_error.load().text;
   const NetStats& n = p.netstats;
   s.clients = n.connected.load();
@@ -239,6 +242,9 @@ std::string status_json(const StatusData& s) {
                {"records_lost", s.records_lost},
                {"record_buffered", s.record_buffered},
                {"record_errors", s.record_errors},
+               {"record_rotations", s.record_rotations},
+               {"record_rotation_failures", s.record_rotation_failures},
+               {"record_files_removed", s.record_files_removed},
                {"record_failed", s.record_failed},
                {"record_error", s.record_error}}},
          {"clients",

@@ -50,6 +50,7 @@ struct StatusData {
   std::uint64_t out_states = 0, out_json = 0, out_nmea = 0, out_net_overflows = 0, records = 0, record_errors = 0;
   bool recording = false, record_failed = false;
   std::uint64_t records_lost = 0, record_buffered = 0;
+  std::uint64_t record_rotations = 0, record_rotation_failures = 0, record_files_removed = 0;
   std::string record_error;  // the current write failure, when record_failed
   int clients = 0;
   std::uint64_t accepted = 0, rejected_busy = 0, dropped_slow = 0, timed_out = 0, auth_failures = 0, auth_drops = 0;

@@ -43,6 +43,8 @@ class SmallDisk {
   bool mounted_ = false;
 };
 
+constexpr int kKeptRecordFiles = 9;  // the daemon's RecordTask::kKeptFiles
+
 /// Sentences in a record, every line checked.
 std::uint64_t sentences_in(const std::string& rec) {
   std::istringstream in(rec);
@@ -183,4 +185,42 @@ TEST(DaemonRecord, AFloodOfJunkLinesIsCappedInTheRecordAndCounted) {
   const std::string text = slurp(rec);
   EXPECT_EQ(sentences_in(text), static_cast<std::uint64_t>(kJunk + kGood) - dropped);
   EXPECT_NE(text.find("$GPGGA"), std::string::npos) << "the good lines are all recorded";
+}
+
+TEST(DaemonRecord, RecordMaxBytesRotatesIntoCompleteFilesAndCountsThem) {
+  if (!have_programs()) GTEST_SKIP();
+  Scratch dir("rotate");
+  PtySensor gps(dir / "gps");
+  const fs::path rec = dir / "rec.log";
+  constexpr int kMaxBytes = 4096;
+  Daemon d(dir, {"--gps", (dir / "gps").string(), "--autostart", "--record", rec.string(), "--record-max-bytes",
+                 std::to_string(kMaxBytes)});
+  ASSERT_TRUE(d.ready()) << d.process().err();
+  ASSERT_TRUE(eventually([&] { return device(status_of(d), "gps")["connected"] == true; }, 10));
+  // About 10 KiB a second for 3.5 s: rotated at the once-a-second flushes.
+  int sent = 0;
+  for (int s = 0; s < 35; ++s) {
+    for (int i = 0; i < 12; ++i) gps.line(gga(sent++));
+    sleep_s(0.1);
+  }
+  ASSERT_TRUE(gps.drained());
+  ASSERT_TRUE(eventually([&] { return u64(status_of(d)["output"], "record_rotations") >= 2; }, 10))
+      << status_of(d)["output"].dump();
+  EXPECT_EQ(d.terminate(), 0) << d.process().err();
+  const std::string err = d.process().err();
+  EXPECT_NE(err.find("recorded " + std::to_string(sent) + " sentences"), std::string::npos) << err;
+  std::uint64_t total = 0;
+  int files = 0;
+  for (int k = kKeptRecordFiles; k >= 0; --k) {
+    const fs::path p = k == 0 ? rec : fs::path(rec.string() + "." + std::to_string(k));
+    if (!fs::exists(p)) continue;
+    ++files;
+    const std::string text = slurp(p);
+    EXPECT_EQ(text.rfind("# usv_fusiond", 0), 0u) << p << " starts with the header";
+    EXPECT_NE(text.find("# end of record: "), std::string::npos) << p << " ends with the end line";
+    EXPECT_EQ(text.back(), '\n');
+    total += sentences_in(text);
+  }
+  EXPECT_GE(files, 3);
+  EXPECT_EQ(total, static_cast<std::uint64_t>(sent)) << "every sentence in exactly one file";
 }
