@@ -86,6 +86,8 @@ struct ErrorText {
 struct DeviceStats {
   std::atomic<bool> configured{false}, connected{false}, finished{false};
   Counter opens, open_failures, disconnects;
+  Counter in_use_refusals;  // open failures because another program holds the device
+  Counter device_changes;   // reopens that found a different device at the path
   Counter bytes, lines, framing, too_long, non_printable, cut_off, partial_at_disconnect;
   Counter forwarded, discarded_stopped, overflow;  // lines = forwarded + discarded_stopped + overflow
   Counter log_malformed, log_untimed;              // log sources only
@@ -102,6 +104,8 @@ struct OutputStats {
   Counter record_lost;      // sentences that never reached it (buffer full, or unwritten at the end)
   Counter record_buffered;  // sentences waiting to be written (a level, not a count)
   Counter record_errors;    // failed writes
+  Counter record_rotations, record_rotation_failures;  // --record-max-bytes: files begun; renames/creates that failed
+  Counter record_files_removed;  // rotated files deleted as the oldest beyond those kept
   std::atomic<bool> recording{false};
   std::atomic<bool> record_failed{false};  // the last write failed: the record is not being written now
   SeqLock<ErrorText> record_error;          // why
@@ -196,6 +200,7 @@ struct FusionSnapshot {
   FixInfo fix;
   std::uint64_t lines = 0;             // lines taken from the queue
   std::uint64_t records_queued = 0, record_overflows = 0;
+  std::uint64_t record_junk_dropped = 0;  // rejected lines past the record's per-second allowance
   std::uint64_t states_queued = 0, state_overflows = 0;
   bool initialised = false;
   double engine_time = 0.0;

@@ -46,6 +46,8 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
     o.opens = d.opens.get();
     o.reconnects = d.reconnects();
     o.open_failures = d.open_failures.get();
+    o.in_use_refusals = d.in_use_refusals.get();
+    o.device_changes = d.device_changes.get();
     o.disconnects = d.disconnects.get();
     o.rate_hz = d.rate_hz.load();
     o.gap_total_s = ns_to_s(d.gap_total_ns.load());
@@ -67,6 +69,9 @@ StatusData gather_status(const Pipeline& p, const DaemonInfo& info) {
   s.record_failed = p.output.record_failed.load();
   s.records_lost = p.output.record_lost.get();
   s.record_buffered = p.output.record_buffered.get();
+  s.record_rotations = p.output.record_rotations.get();
+  s.record_rotation_failures = p.output.record_rotation_failures.get();
+  s.record_files_removed = p.output.record_files_removed.get();
   if (s.record_failed) s.record_error = p.output.record_error.load().text;
   const NetStats& n = p.netstats;
   s.clients = n.connected.load();
@@ -163,6 +168,8 @@ std::string status_json(const StatusData& s) {
                            {"opens", d.opens},
                            {"reconnects", d.reconnects},
                            {"open_failures", d.open_failures},
+                           {"in_use_refusals", d.in_use_refusals},
+                           {"device_changes", d.device_changes},
                            {"disconnects", d.disconnects},
                            {"rate_hz", round_to(d.rate_hz, 0.01)},
                            {"gap_total_s", round_to(d.gap_total_s, 1e-4)},
@@ -214,6 +221,7 @@ std::string status_json(const StatusData& s) {
                {"state_overflows", f.state_overflows},
                {"records_queued", f.records_queued},
                {"record_overflows", f.record_overflows},
+               {"record_junk_dropped", f.record_junk_dropped},
                {"replay",
                 json{{"lines", f.replay.lines},
                      {"rejected", f.replay.rejected},
@@ -234,6 +242,9 @@ std::string status_json(const StatusData& s) {
                {"records_lost", s.records_lost},
                {"record_buffered", s.record_buffered},
                {"record_errors", s.record_errors},
+               {"record_rotations", s.record_rotations},
+               {"record_rotation_failures", s.record_rotation_failures},
+               {"record_files_removed", s.record_files_removed},
                {"record_failed", s.record_failed},
                {"record_error", s.record_error}}},
          {"clients",

@@ -34,6 +34,7 @@ struct DeviceStatus {
   std::uint64_t framing = 0, too_long = 0, non_printable = 0, cut_off = 0, partial_at_disconnect = 0;
   std::uint64_t log_malformed = 0, log_untimed = 0;
   std::uint64_t opens = 0, reconnects = 0, open_failures = 0, disconnects = 0;
+  std::uint64_t in_use_refusals = 0, device_changes = 0;
   double rate_hz = 0.0, gap_total_s = 0.0, last_gap_s = 0.0;
   double age_s = -1.0;   // since the last line; -1: none yet
   double down_s = 0.0;   // disconnected for this long
@@ -49,6 +50,7 @@ struct StatusData {
   std::uint64_t out_states = 0, out_json = 0, out_nmea = 0, out_net_overflows = 0, records = 0, record_errors = 0;
   bool recording = false, record_failed = false;
   std::uint64_t records_lost = 0, record_buffered = 0;
+  std::uint64_t record_rotations = 0, record_rotation_failures = 0, record_files_removed = 0;
   std::string record_error;  // the current write failure, when record_failed
   int clients = 0;
   std::uint64_t accepted = 0, rejected_busy = 0, dropped_slow = 0, timed_out = 0, auth_failures = 0, auth_drops = 0;
