@@ -415,6 +415,16 @@ class Daemon {
   int port_ = 0, feed_port_ = 0;
 };
 
+/// Whether the daemon was built (the suites skip without it).
+inline bool have_programs() { return fs::exists(daemon_exe()); }
+
+/// STATUS through a fresh connection (for daemons started without a token).
+inline nlohmann::json status_of(const Daemon& d) {
+  Conn c;
+  if (!c.connect(d.port())) return nlohmann::json::object();
+  return c.status();
+}
+
 /// A device's entry in STATUS by role.
 inline nlohmann::json device(const nlohmann::json& status, const std::string& role) {
   if (!status.contains("devices")) return nlohmann::json::object();

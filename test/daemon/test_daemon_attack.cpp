@@ -13,8 +13,6 @@ using namespace daemon_test;
 
 namespace {
 
-bool have_programs() { return fs::exists(daemon_exe()); }
-
 constexpr const char* kToken = "attack-token-7f3a91c2e4";
 
 /// Writes the token file (mode 600) and returns its path.

@@ -25,19 +25,6 @@
 
 using namespace daemon_test;
 
-namespace {
-
-bool have_programs() { return fs::exists(daemon_exe()); }
-
-/// STATUS through a fresh connection (the daemon needs no token in these tests).
-nlohmann::json status_of(const Daemon& d) {
-  Conn c;
-  if (!c.connect(d.port())) return nlohmann::json::object();
-  return c.status();
-}
-
-}  // namespace
-
 TEST(DaemonFaults, DeviceReplugReconnectsAndLosesNothingBeyondTheGap) {
   if (!have_programs()) GTEST_SKIP();
   Scratch dir("replug");

@@ -18,14 +18,6 @@ using namespace daemon_test;
 
 namespace {
 
-bool have_programs() { return fs::exists(daemon_exe()); }
-
-nlohmann::json status_of(const Daemon& d) {
-  Conn c;
-  if (!c.connect(d.port())) return nlohmann::json::object();
-  return c.status();
-}
-
 /// A small tmpfs for the test's lifetime (needs CAP_SYS_ADMIN; the test is skipped without).
 class SmallDisk {
  public:
